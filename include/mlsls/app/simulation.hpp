@@ -1,0 +1,77 @@
+// The simulation: state, set-up (scene or restart) and the time step of paper 5.3 as a list
+// of stages, one file and one PETSc log stage each (DESIGN.md section 2).
+#pragma once
+
+#include <petscvec.h>
+
+#include <memory>
+#include <string>
+
+#include "mlsls/core/parameters.hpp"
+#include "mlsls/grid/grid.hpp"
+#include "mlsls/grid/regions.hpp"
+#include "mlsls/io/output.hpp"
+
+namespace mlsls {
+
+class Simulation {
+ public:
+  Simulation(MPI_Comm comm, const Parameters& parameters);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // Builds the scene, or loads the checkpoint of -restart; writes the initial output.
+  void initialize();
+  // Steps until the end time or the step limit; writes outputs and the final checkpoint.
+  void run();
+  // One time step of the pipeline.
+  void step();
+
+  const Grid& grid() const { return *grid_; }
+  const RegionTable& regions() const { return regions_; }
+  Vec chi() const { return chi_; }
+  Vec phi() const { return phi_; }
+  Vec face_velocity() const { return face_velocity_; }
+  Vec pressure() const { return pressure_; }
+  double time() const { return time_; }
+  PetscInt step_index() const { return step_; }
+  // True when some enabled stage changes the state (false until the tracker or the flow
+  // solver is enabled, in which case run() writes the initial state only).
+  bool evolves() const;
+
+ private:
+  // Stages (one file each in src/app/).
+  double compute_time_step() const;          // time_step.cpp
+  void apply_prescribed_velocity(double t);  // simulation.cpp (flow/prescribed_velocity)
+  void write_output();                       // write_output.cpp
+  void write_checkpoint_now();               // write_output.cpp
+  void update_derived_fields();              // write_output.cpp: density, cell velocity
+  void check_finite(const char* stage) const;
+
+  MPI_Comm comm_;
+  Parameters parameters_;
+  std::unique_ptr<Grid> grid_;
+  RegionTable regions_;
+  std::unique_ptr<FieldWriter> field_writer_;
+  std::unique_ptr<RegionCsv> region_csv_;
+
+  // State (checkpointed).
+  Vec chi_ = nullptr;            // region index per cell (chi_G)
+  Vec phi_ = nullptr;            // global level set phi_G <= 0
+  Vec face_velocity_ = nullptr;  // MAC velocity u_G
+  Vec pressure_ = nullptr;       // cell pressure
+  double time_ = 0.0;
+  double dt_ = 0.0;
+  PetscInt step_ = 0;
+  PetscInt last_output_step_ = -1;
+  PetscInt last_checkpoint_step_ = -1;
+
+  // Derived, for output only.
+  Vec density_ = nullptr;
+  Vec cell_velocity_ = nullptr;
+
+  PetscLogStage stage_setup_ = 0, stage_prescribed_velocity_ = 0, stage_write_output_ = 0;
+};
+
+}  // namespace mlsls

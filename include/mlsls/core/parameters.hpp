@@ -1,0 +1,73 @@
+// Every user setting of a run, with its default, filled in one place from the PETSc options
+// database (read_parameters). `mlsls -help` lists each option with its default and unit.
+#pragma once
+
+#include <petscsys.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace mlsls {
+
+enum class Phase { liquid = 0, gas = 1 };
+const char* phase_name(Phase phase);
+
+// Scenes built into the program; `primitives` takes the spheres, boxes and tank from options.
+enum class ScenePreset { four_bubbles, primitives, random_pack };
+
+// Analytic velocity fields that replace the flow solver for geometry validation.
+enum class PrescribedVelocity { none, solid_rotation, single_vortex };
+
+struct SceneParameters {
+  ScenePreset preset = ScenePreset::four_bubbles;
+  Phase ambient_phase = Phase::gas;        // phase of region 0, whatever no primitive covers
+  double liquid_below = -1.0;              // m; a liquid tank below this height (last axis); <0: none
+  std::vector<double> boxes;               // lo..., hi... per box (2*dim values each), m
+  Phase box_phase = Phase::liquid;
+  std::vector<double> spheres;             // centre..., radius per sphere (dim+1 values), m
+  Phase sphere_phase = Phase::gas;
+  std::vector<double> sphere_velocities;   // initial velocity per sphere (dim values), m/s
+  std::string sphere_file;                 // CSV: x,y[,z],r[,phase[,vx,vy[,vz]]]
+  PetscInt bubbles = 100;                  // random_pack: number of bubbles
+  PetscInt seed = 1;                       // random_pack: generator seed
+  double radius_min = 0.02;                // random_pack: smallest radius, m
+  double radius_max = 0.04;                // random_pack: largest radius, m
+  double gap = 2.0;                        // random_pack: least gap between bubbles, cells
+  double approach_speed = 0.5;             // four_bubbles: initial speed toward the centre, m/s
+};
+
+struct Parameters {
+  PetscInt dim = 2;                        // 2 or 3
+  std::array<PetscInt, 3> cells = {128, 128, 128};  // cells per direction
+  std::array<double, 3> lower = {0, 0, 0};          // domain lower corner, m
+  std::array<double, 3> upper = {1, 1, 1};          // domain upper corner, m
+  double end_time = 1.0;                   // s
+  PetscInt max_steps = 1000000;            // step limit
+  double cfl = 0.5;                        // advection CFL number
+  double max_dt = 1e-2;                    // s; upper bound on the time step
+  std::array<double, 3> gravity = {0, 0, 0};  // m/s^2
+  double liquid_density = 1000.0;          // kg/m^3
+  double gas_density = 1.2;                // kg/m^3
+  double surface_tension = 0.0728;         // N/m, liquid-gas; a gas-gas film carries 2x
+  PrescribedVelocity prescribed_velocity = PrescribedVelocity::none;
+  double vortex_period = 8.0;              // s; single vortex period T
+  std::string output_dir = "output";       // output directory
+  PetscInt output_every = 10;              // steps between field outputs; 0: first and last only
+  PetscInt checkpoint_every = 0;           // steps between checkpoints; 0: none but the last
+  std::string restart_file;                // checkpoint to continue from
+  PetscInt ghost_width = 3;                // ghost layers (MacCormack needs 2, MLS stencils 3)
+  SceneParameters scene;
+};
+
+// Reads every option (collective). Throws InputError naming the option on a bad value.
+// Returns false when -help was given: the caller prints nothing more and exits with 0.
+bool read_parameters(MPI_Comm comm, Parameters& parameters);
+
+// Fails (InputError) when the options database holds options nobody used: a typo must not
+// silently fall back to a default.
+void require_no_unused_options();
+
+double cell_size(const Parameters& p, int axis);
+
+}  // namespace mlsls

@@ -1,0 +1,50 @@
+// The region table (DESIGN.md section 3): one row per region Omega_i, replicated and kept
+// identical on all ranks. Statistics are recomputed collectively from the grid fields.
+#pragma once
+
+#include <petscvec.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "mlsls/core/parameters.hpp"
+#include "mlsls/grid/grid.hpp"
+
+namespace mlsls {
+
+struct Region {
+  PetscInt id = 0;
+  Phase phase = Phase::gas;
+  double density = 1.0;                        // kg/m^3
+  double target_volume = 0.0;                  // m^3 (2D: m^2); volume at creation
+  double volume = 0.0;                         // m^3 (2D: m^2); current
+  std::array<double, 3> centroid = {0, 0, 0};  // m
+  std::array<double, 3> velocity = {0, 0, 0};  // m/s; volume-averaged
+  double divergence_control = 0.0;             // integral of the volume error (Kim 2007)
+  std::string origin;                          // what created it, e.g. "sphere 3" or "ambient"
+};
+
+class RegionTable {
+ public:
+  std::vector<Region>& rows() { return rows_; }
+  const std::vector<Region>& rows() const { return rows_; }
+  size_t size() const { return rows_.size(); }
+  const Region& operator[](size_t i) const { return rows_[i]; }
+  Region& operator[](size_t i) { return rows_[i]; }
+
+  // Volume, centroid and mean velocity of every region from the indicator chi (a cell counts
+  // wholly to region chi; first order in h until regional level sets exist) and cell-centred
+  // velocities (a cell_vector_dm vector). Collective; identical on all ranks.
+  void update_statistics(const Grid& grid, Vec chi, Vec cell_velocity);
+
+  // Flat encoding for checkpoints: kFieldsPerRegion numbers per region.
+  static constexpr int kFieldsPerRegion = 13;
+  std::vector<double> pack() const;
+  void unpack(const std::vector<double>& values);
+
+ private:
+  std::vector<Region> rows_;
+};
+
+}  // namespace mlsls

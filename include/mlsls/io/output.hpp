@@ -1,0 +1,82 @@
+// Output a person opens in ParaView: per-step HDF5 files written collectively, indexed by
+// XDMF temporal collections (fields.xmf, particles.xmf), and regions.csv. Every file is
+// written under a temporary name and renamed, so a killed run never leaves a torn file.
+#pragma once
+
+#include <petscvec.h>
+
+#include <string>
+#include <vector>
+
+#include "mlsls/grid/grid.hpp"
+#include "mlsls/grid/regions.hpp"
+
+namespace mlsls {
+
+// One entry of a temporal collection.
+struct OutputRecord {
+  PetscInt step = 0;
+  double time = 0.0;
+  PetscInt count = 0;  // particles in that file (particles.xmf only)
+};
+
+// Creates the directory (and parents) on rank 0; throws InputError if that fails.
+void make_output_directory(MPI_Comm comm, const std::string& dir);
+
+// Renames `from` to `to` on rank 0 after every rank is done with the file.
+void commit_file(MPI_Comm comm, const std::string& from, const std::string& to);
+
+// Cell fields at one output step: each Vec (of the cell DM or the cell-vector DM) becomes a
+// dataset named after the Vec in fields_<step>.h5.
+class FieldWriter {
+ public:
+  FieldWriter(const Grid& grid, std::string dir) : grid_(grid), dir_(std::move(dir)) {}
+  void write(PetscInt step, double time, const std::vector<Vec>& scalars,
+             const std::vector<Vec>& vectors);
+  std::vector<OutputRecord>& history() { return history_; }
+  static std::string file_name(PetscInt step);
+  void write_xdmf(const std::vector<std::string>& scalar_names,
+                  const std::vector<std::string>& vector_names) const;
+
+ private:
+  const Grid& grid_;
+  std::string dir_;
+  std::vector<OutputRecord> history_;
+  std::vector<std::string> scalar_names_, vector_names_;
+};
+
+// Particles as point sets with attributes, in particles_<step>.h5 (hyperslab per rank).
+struct ParticleArrays {
+  std::vector<double> position;  // 3 per particle
+  std::vector<double> normal;    // 3 per particle
+  std::vector<int> region;       // 1 per particle
+};
+
+class ParticleWriter {
+ public:
+  ParticleWriter(MPI_Comm comm, std::string dir) : comm_(comm), dir_(std::move(dir)) {}
+  void write(PetscInt step, double time, const ParticleArrays& particles);
+  std::vector<OutputRecord>& history() { return history_; }
+  static std::string file_name(PetscInt step);
+
+ private:
+  void write_xdmf() const;
+  MPI_Comm comm_;
+  std::string dir_;
+  std::vector<OutputRecord> history_;
+};
+
+// regions.csv: one row per region per output step, appended by rank 0.
+class RegionCsv {
+ public:
+  RegionCsv(MPI_Comm comm, std::string dir) : comm_(comm), path_(std::move(dir) + "/regions.csv") {}
+  // Starts a new table, or (restart) keeps the rows of steps <= last_step.
+  void open(bool restart, PetscInt last_step);
+  void append(PetscInt step, double time, const RegionTable& regions);
+
+ private:
+  MPI_Comm comm_;
+  std::string path_;
+};
+
+}  // namespace mlsls

@@ -1,0 +1,62 @@
+// Scene primitives and their signed distance functions (negative inside).
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "mlsls/core/parameters.hpp"
+
+namespace mlsls {
+
+struct Primitive {
+  enum class Kind { sphere, box, half_space };
+  Kind kind = Kind::sphere;
+  Phase phase = Phase::gas;
+  std::array<double, 3> centre = {0, 0, 0};    // sphere
+  double radius = 0.0;                         // sphere
+  std::array<double, 3> lower = {0, 0, 0};     // box
+  std::array<double, 3> upper = {0, 0, 0};     // box
+  int axis = 1;                                // half space: the region x[axis] < height
+  double height = 0.0;                         // half space
+  std::array<double, 3> velocity = {0, 0, 0};  // initial velocity of the region, m/s
+  std::string label;                           // for messages: "sphere 3 (line 7 of f.csv)"
+
+  // Signed distance from x: negative inside, exact for spheres and half spaces, exact
+  // outside and inside for boxes. `dim` 2 ignores the third coordinate.
+  double signed_distance(const std::array<double, 3>& x, int dim) const {
+    switch (kind) {
+      case Kind::sphere: {
+        double r2 = 0.0;
+        for (int d = 0; d < dim; ++d) r2 += (x[d] - centre[d]) * (x[d] - centre[d]);
+        return std::sqrt(r2) - radius;
+      }
+      case Kind::half_space:
+        return x[axis] - height;
+      case Kind::box: {
+        double outside2 = 0.0, inside = -1e300;
+        for (int d = 0; d < dim; ++d) {
+          const double q = std::max(lower[d] - x[d], x[d] - upper[d]);
+          if (q > 0) outside2 += q * q;
+          inside = std::max(inside, q);
+        }
+        return outside2 > 0 ? std::sqrt(outside2) : inside;
+      }
+    }
+    return 0.0;
+  }
+};
+
+// Spheres from a CSV file: x,y[,z],r[,phase[,vx,vy[,vz]]] per line; '#' starts a comment; a
+// first line of column names is skipped. Throws InputError naming the file and line.
+std::vector<Primitive> read_sphere_file(const std::string& path, int dim, Phase default_phase);
+
+// N non-overlapping spheres with radii uniform in [radius_min, radius_max] inside
+// [lower, upper], at least `gap` apart, reproducible from `seed` on any platform.
+std::vector<Primitive> random_pack(int dim, long count, unsigned long long seed,
+                                   double radius_min, double radius_max, double gap,
+                                   const std::array<double, 3>& lower,
+                                   const std::array<double, 3>& upper, Phase phase);
+
+}  // namespace mlsls

@@ -1,0 +1,32 @@
+// A scene: an ambient region 0 plus one region per primitive. A cell belongs to the last
+// primitive (in the order tank, boxes, spheres) that contains its centre.
+#pragma once
+
+#include <petscvec.h>
+
+#include <vector>
+
+#include "mlsls/core/parameters.hpp"
+#include "mlsls/grid/grid.hpp"
+#include "mlsls/grid/regions.hpp"
+#include "mlsls/scene/primitives.hpp"
+
+namespace mlsls {
+
+struct Scene {
+  Phase ambient_phase = Phase::gas;
+  std::vector<Primitive> primitives;  // region i+1 is primitives[i]
+};
+
+// The scene the options ask for (presets, primitives, sphere file, random pack). Throws
+// InputError when it cannot be built: primitives outside the domain, overlapping spheres.
+Scene make_scene(const Parameters& parameters);
+
+// Fills the indicator chi (region index per cell), the global level set phi (negative
+// distance to the boundary of the cell's own region, paper 4.1.2) and the face velocities
+// (each face takes the initial velocity of the region at its centre), and the region table.
+// Throws InputError for a region that covers no cell.
+void build_scene(const Scene& scene, const Parameters& parameters, const Grid& grid,
+                 RegionTable& regions, Vec chi, Vec phi, Vec face_velocity);
+
+}  // namespace mlsls

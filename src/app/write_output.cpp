@@ -1,0 +1,87 @@
+// write_output stage: derived fields (density, cell-centred velocity), the field files with
+// fields.xmf, the region table rows, and checkpoints.
+#include <petscdmda.h>
+
+#include <cmath>
+
+#include "mlsls/app/simulation.hpp"
+#include "mlsls/core/error.hpp"
+#include "mlsls/io/checkpoint.hpp"
+
+namespace mlsls {
+
+void Simulation::update_derived_fields() {
+  const Grid& g = *grid_;
+  const int dim = g.dim();
+  // density = rho of the cell's region.
+  {
+    const PetscScalar* chi = nullptr;
+    PetscScalar* rho = nullptr;
+    MLSLS_CALL(VecGetArrayRead(chi_, &chi));
+    MLSLS_CALL(VecGetArray(density_, &rho));
+    const PetscInt n = g.owned().count();
+    const long regions = static_cast<long>(regions_.size());
+    for (PetscInt c = 0; c < n; ++c) {
+      const long region = std::lround(PetscRealPart(chi[c]));
+      rho[c] = region >= 0 && region < regions ? regions_[region].density : 0.0;
+    }
+    MLSLS_CALL(VecRestoreArray(density_, &rho));
+    MLSLS_CALL(VecRestoreArrayRead(chi_, &chi));
+  }
+  // Cell velocity: the mean of each component's two faces, (u_{i-1/2} + u_{i+1/2}) / 2.
+  Vec local = nullptr;
+  MLSLS_CALL(DMGetLocalVector(g.face_dm(), &local));
+  MLSLS_CALL(DMGlobalToLocalBegin(g.face_dm(), face_velocity_, INSERT_VALUES, local));
+  MLSLS_CALL(DMGlobalToLocalEnd(g.face_dm(), face_velocity_, INSERT_VALUES, local));
+  PetscInt gs[3] = {0, 0, 0}, gm[3] = {1, 1, 1};
+  MLSLS_CALL(DMDAGetGhostCorners(g.face_dm(), &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]));
+  if (dim == 2) { gs[2] = 0; gm[2] = 1; }
+  const PetscScalar* u = nullptr;
+  PetscScalar* cell = nullptr;
+  MLSLS_CALL(VecGetArrayRead(local, &u));
+  MLSLS_CALL(VecGetArray(cell_velocity_, &cell));
+  auto at = [&](int c, PetscInt i, PetscInt j, PetscInt k) {
+    return PetscRealPart(u[(((k - gs[2]) * gm[1] + (j - gs[1])) * gm[0] + (i - gs[0])) * dim + c]);
+  };
+  const CellRange& r = g.owned();
+  PetscInt index = 0;
+  for (PetscInt k = r.begin[2]; k < r.end[2]; ++k)
+    for (PetscInt j = r.begin[1]; j < r.end[1]; ++j)
+      for (PetscInt i = r.begin[0]; i < r.end[0]; ++i, ++index) {
+        const PetscInt next[3][3] = {{i + 1, j, k}, {i, j + 1, k}, {i, j, k + 1}};
+        for (int c = 0; c < 3; ++c)
+          cell[3 * index + c] =
+              c < dim ? 0.5 * (at(c, i, j, k) + at(c, next[c][0], next[c][1], next[c][2])) : 0.0;
+      }
+  MLSLS_CALL(VecRestoreArray(cell_velocity_, &cell));
+  MLSLS_CALL(VecRestoreArrayRead(local, &u));
+  MLSLS_CALL(DMRestoreLocalVector(g.face_dm(), &local));
+  regions_.update_statistics(g, chi_, cell_velocity_);
+}
+
+void Simulation::write_output() {
+  if (last_output_step_ == step_ && !field_writer_->history().empty()) return;
+  MLSLS_CALL(PetscLogStagePush(stage_write_output_));
+  update_derived_fields();
+  field_writer_->write(step_, time_, {chi_, phi_, pressure_, density_}, {cell_velocity_});
+  region_csv_->append(step_, time_, regions_);
+  last_output_step_ = step_;
+  MLSLS_CALL(PetscLogStagePop());
+}
+
+void Simulation::write_checkpoint_now() {
+  if (last_checkpoint_step_ == step_) return;
+  MLSLS_CALL(PetscLogStagePush(stage_write_output_));
+  CheckpointState state;
+  state.step = step_;
+  state.time = time_;
+  state.dt = dt_;
+  state.grid_fields = {chi_, phi_, face_velocity_, pressure_};
+  state.regions = &regions_;
+  state.field_outputs = &field_writer_->history();
+  write_checkpoint(*grid_, parameters_.output_dir, state);
+  last_checkpoint_step_ = step_;
+  MLSLS_CALL(PetscLogStagePop());
+}
+
+}  // namespace mlsls

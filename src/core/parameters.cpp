@@ -1,0 +1,281 @@
+// read_parameters: the one place that turns the PETSc options database into Parameters.
+#include "mlsls/core/parameters.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "mlsls/core/error.hpp"
+
+namespace mlsls {
+
+const char* phase_name(Phase phase) { return phase == Phase::liquid ? "liquid" : "gas"; }
+
+double cell_size(const Parameters& p, int axis) {
+  return (p.upper[axis] - p.lower[axis]) / static_cast<double>(p.cells[axis]);
+}
+
+namespace {
+
+const char* const kPhaseNames[] = {"liquid", "gas"};
+const char* const kSceneNames[] = {"four_bubbles", "primitives", "random_pack"};
+const char* const kVelocityNames[] = {"none", "solid_rotation", "single_vortex"};
+
+std::string describe(const std::vector<double>& values) {
+  std::ostringstream out;
+  for (size_t i = 0; i < values.size(); ++i) out << (i ? "," : "") << values[i];
+  return out.str();
+}
+
+// A phase choice: -NAME liquid|gas. (PETSc's option macros need PetscOptionsObject.)
+PetscErrorCode read_phase(PetscOptionItems* PetscOptionsObject, const char* name,
+                          const char* help, Phase& phase) {
+  PetscFunctionBeginUser;
+  PetscInt index = static_cast<PetscInt>(phase);
+  PetscCall(PetscOptionsEList(name, help, nullptr, kPhaseNames, 2, kPhaseNames[index], &index,
+                              nullptr));
+  phase = static_cast<Phase>(index);
+  PetscFunctionReturn(0);
+}
+
+// A comma-separated list of reals of any length up to `capacity`.
+PetscErrorCode read_real_list(PetscOptionItems* PetscOptionsObject, const char* name,
+                              const char* help, std::vector<double>& values) {
+  PetscFunctionBeginUser;
+  std::vector<PetscReal> buffer(100000);
+  PetscInt count = static_cast<PetscInt>(buffer.size());
+  PetscBool set = PETSC_FALSE;
+  PetscCall(PetscOptionsRealArray(name, help, nullptr, buffer.data(), &count, &set));
+  if (set) values.assign(buffer.begin(), buffer.begin() + count);
+  PetscFunctionReturn(0);
+}
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw InputError(message);
+}
+
+// The options block: PETSc's macros return error codes, so it is a PetscErrorCode function;
+// range checks come after it, in read_parameters.
+PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output_dir_option) {
+  PetscFunctionBeginUser;
+  SceneParameters& s = p.scene;
+  PetscOptionsBegin(comm, nullptr, "mlsls: MLS/level-set particle solver for bubbles and foams",
+                    nullptr);
+  // Grid and domain.
+  PetscCall(PetscOptionsInt("-dim", "Spatial dimension (2 or 3)", nullptr, p.dim, &p.dim,
+                             nullptr));
+  {
+    PetscInt count = 3;
+    PetscInt cells[3] = {p.cells[0], p.cells[1], p.cells[2]};
+    PetscBool set = PETSC_FALSE;
+    PetscCall(PetscOptionsIntArray("-grid_cells",
+                                    "Cells per direction nx,ny[,nz] (one value: all directions)",
+                                    nullptr, cells, &count, &set));
+    if (set) {
+      require(count == 1 || count == p.dim,
+              "-grid_cells: give 1 or " + std::to_string(p.dim) + " values, got " +
+                  std::to_string(count));
+      for (int d = 0; d < 3; ++d) p.cells[d] = cells[count == 1 ? 0 : std::min<PetscInt>(d, count - 1)];
+    }
+    for (int bound = 0; bound < 2; ++bound) {
+      std::array<double, 3>& corner = bound ? p.upper : p.lower;
+      PetscReal values[3] = {corner[0], corner[1], corner[2]};
+      count = 3;
+      set = PETSC_FALSE;
+      const char* name = bound ? "-domain_upper" : "-domain_lower";
+      PetscCall(PetscOptionsRealArray(name,
+                                       bound ? "Domain upper corner x,y[,z] (m)"
+                                             : "Domain lower corner x,y[,z] (m)",
+                                       nullptr, values, &count, &set));
+      if (set) {
+        require(count == p.dim, std::string(name) + ": give " + std::to_string(p.dim) +
+                                    " values, got " + std::to_string(count));
+        for (int d = 0; d < count; ++d) corner[d] = values[d];
+      }
+    }
+  }
+  PetscCall(PetscOptionsInt("-grid_ghost_width",
+                             "Ghost layers of the grid (MacCormack needs 2, MLS stencils 3)",
+                             nullptr, p.ghost_width, &p.ghost_width, nullptr));
+  // Time stepping.
+  PetscCall(PetscOptionsReal("-end_time", "End time (s)", nullptr, p.end_time, &p.end_time,
+                              nullptr));
+  PetscCall(PetscOptionsInt("-max_steps", "Step limit", nullptr, p.max_steps, &p.max_steps,
+                             nullptr));
+  PetscCall(PetscOptionsReal("-cfl", "Advection CFL number", nullptr, p.cfl, &p.cfl, nullptr));
+  PetscCall(PetscOptionsReal("-max_dt", "Largest time step (s)", nullptr, p.max_dt, &p.max_dt,
+                              nullptr));
+  // Physics.
+  {
+    PetscReal g[3] = {p.gravity[0], p.gravity[1], p.gravity[2]};
+    PetscInt count = 3;
+    PetscBool set = PETSC_FALSE;
+    PetscCall(PetscOptionsRealArray("-gravity", "Gravity vector gx,gy[,gz] (m/s^2)", nullptr, g,
+                                     &count, &set));
+    if (set) {
+      require(count == p.dim, "-gravity: give " + std::to_string(p.dim) + " values, got " +
+                                  std::to_string(count));
+      for (int d = 0; d < count; ++d) p.gravity[d] = g[d];
+    }
+  }
+  PetscCall(PetscOptionsReal("-liquid_density", "Density of liquid regions (kg/m^3)", nullptr,
+                              p.liquid_density, &p.liquid_density, nullptr));
+  PetscCall(PetscOptionsReal("-gas_density", "Density of gas regions (kg/m^3)", nullptr,
+                              p.gas_density, &p.gas_density, nullptr));
+  PetscCall(PetscOptionsReal("-surface_tension",
+                              "Liquid-gas surface tension gamma (N/m); a gas-gas film has 2 gamma",
+                              nullptr, p.surface_tension, &p.surface_tension, nullptr));
+  {
+    PetscInt index = static_cast<PetscInt>(p.prescribed_velocity);
+    PetscCall(PetscOptionsEList("-prescribed_velocity",
+                                 "Analytic velocity in place of the flow solver", nullptr,
+                                 kVelocityNames, 3, kVelocityNames[index], &index, nullptr));
+    p.prescribed_velocity = static_cast<PrescribedVelocity>(index);
+  }
+  PetscCall(PetscOptionsReal("-vortex_period", "Single-vortex period T (s)", nullptr,
+                              p.vortex_period, &p.vortex_period, nullptr));
+  // Scene.
+  {
+    PetscInt index = static_cast<PetscInt>(s.preset);
+    PetscCall(PetscOptionsEList("-scene", "Scene: built-in four bubbles, primitives, random pack",
+                                 nullptr, kSceneNames, 3, kSceneNames[index], &index, nullptr));
+    s.preset = static_cast<ScenePreset>(index);
+  }
+  PetscCall(read_phase(PetscOptionsObject, "-scene_ambient_phase", "Phase of the ambient region 0", s.ambient_phase));
+  PetscCall(PetscOptionsReal("-scene_liquid_below",
+                              "Liquid tank below this height along the last axis (m); <0: none",
+                              nullptr, s.liquid_below, &s.liquid_below, nullptr));
+  PetscCall(read_real_list(PetscOptionsObject, "-scene_boxes", "Boxes lo_x,lo_y[,lo_z],hi_x,hi_y[,hi_z],... (m)", s.boxes));
+  PetscCall(read_phase(PetscOptionsObject, "-scene_box_phase", "Phase of the boxes", s.box_phase));
+  PetscCall(read_real_list(PetscOptionsObject, "-scene_spheres", "Spheres x,y[,z],r,... (m)", s.spheres));
+  PetscCall(read_phase(PetscOptionsObject, "-scene_sphere_phase", "Phase of the spheres", s.sphere_phase));
+  PetscCall(read_real_list(PetscOptionsObject, "-scene_sphere_velocities", "Initial sphere velocities vx,vy[,vz],... (m/s)",
+                 s.sphere_velocities));
+  {
+    char path[PETSC_MAX_PATH_LEN] = "";
+    PetscBool set = PETSC_FALSE;
+    PetscCall(PetscOptionsString("-scene_sphere_file",
+                                  "CSV of spheres: x,y[,z],r[,phase[,vx,vy[,vz]]] per line",
+                                  nullptr, path, path, sizeof(path), &set));
+    if (set) s.sphere_file = path;
+  }
+  PetscCall(PetscOptionsInt("-scene_bubbles", "random_pack: number of bubbles", nullptr,
+                             s.bubbles, &s.bubbles, nullptr));
+  PetscCall(PetscOptionsInt("-scene_seed", "random_pack: random seed", nullptr, s.seed, &s.seed,
+                             nullptr));
+  PetscCall(PetscOptionsReal("-scene_radius_min", "random_pack: smallest radius (m)", nullptr,
+                              s.radius_min, &s.radius_min, nullptr));
+  PetscCall(PetscOptionsReal("-scene_radius_max", "random_pack: largest radius (m)", nullptr,
+                              s.radius_max, &s.radius_max, nullptr));
+  PetscCall(PetscOptionsReal("-scene_gap", "random_pack: least gap between bubbles (cells)",
+                              nullptr, s.gap, &s.gap, nullptr));
+  PetscCall(PetscOptionsReal("-scene_approach_speed",
+                              "four_bubbles: initial speed toward the centre (m/s)", nullptr,
+                              s.approach_speed, &s.approach_speed, nullptr));
+  // Output and restart.
+  {
+    char path[PETSC_MAX_PATH_LEN] = "";
+    PetscBool set = PETSC_FALSE;
+    PetscCall(PetscOptionsString("-output_dir",
+                                  "Output directory (default output/<scene>_<dim>d)", nullptr,
+                                  path, path, sizeof(path), &set));
+    if (set) output_dir_option = path;
+    PetscCall(PetscOptionsInt("-output_every", "Steps between field outputs (0: first and last)",
+                               nullptr, p.output_every, &p.output_every, nullptr));
+    PetscCall(PetscOptionsInt("-checkpoint_every",
+                               "Steps between checkpoints (0: only at the end)", nullptr,
+                               p.checkpoint_every, &p.checkpoint_every, nullptr));
+    path[0] = '\0';
+    set = PETSC_FALSE;
+    PetscCall(PetscOptionsString("-restart", "Checkpoint file to continue from", nullptr, path,
+                                  path, sizeof(path), &set));
+    if (set) p.restart_file = path;
+  }
+  PetscOptionsEnd();
+  PetscFunctionReturn(0);
+}
+
+}  // namespace
+
+bool read_parameters(MPI_Comm comm, Parameters& p) {
+  PetscBool help = PETSC_FALSE;
+  MLSLS_CALL(PetscOptionsHasHelp(nullptr, &help));
+  SceneParameters& s = p.scene;
+  std::string output_dir_option;
+  MLSLS_CALL(process_options(comm, p, output_dir_option));
+
+
+  if (help) return false;
+
+  // Range checks: each names its option.
+  require(p.dim == 2 || p.dim == 3, "-dim: must be 2 or 3, got " + std::to_string(p.dim));
+  for (int d = 0; d < p.dim; ++d) {
+    require(p.cells[d] >= 4, "-grid_cells: need at least 4 cells per direction, got " +
+                                 std::to_string(p.cells[d]));
+    require(p.upper[d] > p.lower[d],
+            "-domain_lower/-domain_upper: upper corner must exceed lower corner in direction " +
+                std::to_string(d));
+  }
+  if (p.dim == 2) {
+    p.cells[2] = 1;
+    p.lower[2] = 0.0;
+    p.upper[2] = cell_size(p, 0);
+    p.gravity[2] = 0.0;
+  }
+  const double h = cell_size(p, 0);
+  for (int d = 1; d < p.dim; ++d)
+    require(std::fabs(cell_size(p, d) - h) <= 1e-10 * h,
+            "-grid_cells/-domain_*: cells must be cubes (h = " + std::to_string(h) +
+                " in x but " + std::to_string(cell_size(p, d)) + " in direction " +
+                std::to_string(d) + ")");
+  require(p.ghost_width >= 2 && p.ghost_width <= 8,
+          "-grid_ghost_width: must be 2..8, got " + std::to_string(p.ghost_width));
+  require(p.end_time > 0, "-end_time: must be positive");
+  require(p.max_steps >= 0, "-max_steps: must be >= 0");
+  require(p.cfl > 0 && p.cfl <= 1.0, "-cfl: must be in (0, 1], got " + std::to_string(p.cfl));
+  require(p.max_dt > 0, "-max_dt: must be positive");
+  require(p.liquid_density > 0, "-liquid_density: must be positive");
+  require(p.gas_density > 0, "-gas_density: must be positive");
+  require(p.surface_tension >= 0, "-surface_tension: must be >= 0");
+  require(p.vortex_period > 0, "-vortex_period: must be positive");
+  require(p.output_every >= 0, "-output_every: must be >= 0");
+  require(p.checkpoint_every >= 0, "-checkpoint_every: must be >= 0");
+  require(s.boxes.size() % (2 * p.dim) == 0,
+          "-scene_boxes: need 2*dim = " + std::to_string(2 * p.dim) + " values per box, got " +
+              std::to_string(s.boxes.size()) + " (" + describe(s.boxes) + ")");
+  require(s.spheres.size() % (p.dim + 1) == 0,
+          "-scene_spheres: need dim+1 = " + std::to_string(p.dim + 1) +
+              " values per sphere, got " + std::to_string(s.spheres.size()));
+  require(s.sphere_velocities.empty() ||
+              s.sphere_velocities.size() == s.spheres.size() / (p.dim + 1) * p.dim,
+          "-scene_sphere_velocities: need dim values for each of the " +
+              std::to_string(s.spheres.size() / (p.dim + 1)) + " spheres");
+  require(s.bubbles >= 0, "-scene_bubbles: must be >= 0");
+  require(s.radius_min > 0 && s.radius_max >= s.radius_min,
+          "-scene_radius_min/-scene_radius_max: need 0 < min <= max");
+  require(s.gap >= 0, "-scene_gap: must be >= 0");
+
+  if (output_dir_option.empty()) {
+    p.output_dir = std::string("output/") + kSceneNames[static_cast<int>(s.preset)] + "_" +
+                   std::to_string(p.dim) + "d";
+  } else {
+    p.output_dir = output_dir_option;
+  }
+  return true;
+}
+
+void require_no_unused_options() {
+  PetscInt count = 0;
+  char** names = nullptr;
+  char** values = nullptr;
+  MLSLS_CALL(PetscOptionsLeftGet(nullptr, &count, &names, &values));
+  std::string unused;
+  for (PetscInt i = 0; i < count; ++i) {
+    unused += std::string(unused.empty() ? "" : ", ") + "-" + names[i];
+  }
+  MLSLS_CALL(PetscOptionsLeftRestore(nullptr, &count, &names, &values));
+  if (count > 0)
+    throw InputError("unknown or unused option" + std::string(count > 1 ? "s " : " ") + unused +
+                     " (see -help)");
+}
+
+}  // namespace mlsls

@@ -1,0 +1,300 @@
+// FieldWriter, ParticleWriter, RegionCsv.
+#include "mlsls/io/output.hpp"
+
+#include <hdf5.h>
+#include <petscviewerhdf5.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <sys/stat.h>
+
+#include "mlsls/core/error.hpp"
+
+namespace mlsls {
+
+namespace {
+
+int rank_of(MPI_Comm comm) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  return rank;
+}
+
+// Writes `text` to `path` through a temporary file and a rename (rank 0 only).
+void write_text_file(const std::string& path, const std::string& text) {
+  const std::string temporary = path + ".tmp";
+  std::FILE* file = std::fopen(temporary.c_str(), "w");
+  if (!file) throw RunError("cannot write '" + temporary + "': " + std::strerror(errno));
+  const bool ok = std::fwrite(text.data(), 1, text.size(), file) == text.size();
+  if (std::fclose(file) != 0 || !ok) throw RunError("cannot write '" + temporary + "'");
+  if (std::rename(temporary.c_str(), path.c_str()) != 0)
+    throw RunError("cannot rename '" + temporary + "': " + std::strerror(errno));
+}
+
+std::string step_file(const char* stem, PetscInt step) {
+  char name[64];
+  std::snprintf(name, sizeof(name), "%s_%06d.h5", stem, static_cast<int>(step));
+  return name;
+}
+
+const char* kXdmfHeader =
+    "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"2.0\">\n"
+    " <Domain>\n";
+
+}  // namespace
+
+void make_output_directory(MPI_Comm comm, const std::string& dir) {
+  int status = 0;
+  std::string message;
+  if (rank_of(comm) == 0) {
+    std::string partial;
+    std::stringstream parts(dir);
+    std::string part;
+    if (!dir.empty() && dir[0] == '/') partial = "/";
+    while (std::getline(parts, part, '/')) {
+      if (part.empty()) continue;
+      partial += part + "/";
+      if (mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST) {
+        status = errno;
+        break;
+      }
+    }
+    struct stat info;
+    if (status == 0 && (stat(dir.c_str(), &info) != 0 || !S_ISDIR(info.st_mode))) status = ENOTDIR;
+  }
+  MPI_Bcast(&status, 1, MPI_INT, 0, comm);
+  if (status != 0)
+    throw InputError("-output_dir: cannot create '" + dir + "': " + std::strerror(status));
+}
+
+void commit_file(MPI_Comm comm, const std::string& from, const std::string& to) {
+  MPI_Barrier(comm);
+  int status = 0;
+  if (rank_of(comm) == 0 && std::rename(from.c_str(), to.c_str()) != 0) status = errno;
+  MPI_Bcast(&status, 1, MPI_INT, 0, comm);
+  if (status != 0)
+    throw RunError("cannot rename '" + from + "' to '" + to + "': " + std::strerror(status));
+}
+
+// --- Fields ----------------------------------------------------------------------------------
+
+std::string FieldWriter::file_name(PetscInt step) { return step_file("fields", step); }
+
+void FieldWriter::write(PetscInt step, double time, const std::vector<Vec>& scalars,
+                        const std::vector<Vec>& vectors) {
+  const std::string final_path = dir_ + "/" + file_name(step);
+  const std::string temporary = final_path + ".tmp";
+  PetscViewer viewer = nullptr;
+  MLSLS_CALL(PetscViewerHDF5Open(grid_.comm(), temporary.c_str(), FILE_MODE_WRITE, &viewer));
+  scalar_names_.clear();
+  vector_names_.clear();
+  for (Vec v : scalars) {
+    const char* name = nullptr;
+    MLSLS_CALL(PetscObjectGetName(reinterpret_cast<PetscObject>(v), &name));
+    scalar_names_.push_back(name);
+    MLSLS_CALL(VecView(v, viewer));
+  }
+  for (Vec v : vectors) {
+    const char* name = nullptr;
+    MLSLS_CALL(PetscObjectGetName(reinterpret_cast<PetscObject>(v), &name));
+    vector_names_.push_back(name);
+    MLSLS_CALL(VecView(v, viewer));
+  }
+  MLSLS_CALL(PetscViewerHDF5WriteAttribute(viewer, "/", "time", PETSC_DOUBLE, &time));
+  MLSLS_CALL(PetscViewerDestroy(&viewer));
+  commit_file(grid_.comm(), temporary, final_path);
+  while (!history_.empty() && history_.back().step >= step) history_.pop_back();
+  history_.push_back({step, time, 0});
+  write_xdmf(scalar_names_, vector_names_);
+}
+
+void FieldWriter::write_xdmf(const std::vector<std::string>& scalar_names,
+                             const std::vector<std::string>& vector_names) const {
+  if (rank_of(grid_.comm()) != 0) return;
+  const int dim = grid_.dim();
+  const auto& n = grid_.cells();
+  const auto& lo = grid_.lower();
+  const double h = grid_.h();
+  std::ostringstream cells, nodes, origin, spacing;
+  cells.precision(17);
+  origin.precision(17);
+  spacing.precision(17);
+  // XDMF lists the slowest axis first: z y x.
+  if (dim == 3) {
+    cells << n[2] << " " << n[1] << " " << n[0];
+    nodes << n[2] + 1 << " " << n[1] + 1 << " " << n[0] + 1;
+    origin << lo[2] << " " << lo[1] << " " << lo[0];
+    spacing << h << " " << h << " " << h;
+  } else {
+    cells << n[1] << " " << n[0];
+    nodes << n[1] + 1 << " " << n[0] + 1;
+    origin << lo[1] << " " << lo[0];
+    spacing << h << " " << h;
+  }
+  std::ostringstream x;
+  x.precision(17);
+  x << kXdmfHeader << "  <Grid Name=\"fields\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const OutputRecord& record : history_) {
+    const std::string file = file_name(record.step);
+    x << "   <Grid Name=\"step_" << record.step << "\" GridType=\"Uniform\">\n"
+      << "    <Time Value=\"" << record.time << "\"/>\n"
+      << "    <Topology TopologyType=\"" << dim << "DCoRectMesh\" Dimensions=\"" << nodes.str()
+      << "\"/>\n"
+      << "    <Geometry GeometryType=\"" << (dim == 3 ? "ORIGIN_DXDYDZ" : "ORIGIN_DXDY") << "\">\n"
+      << "     <DataItem Dimensions=\"" << dim << "\" NumberType=\"Float\" Precision=\"8\" "
+         "Format=\"XML\">" << origin.str() << "</DataItem>\n"
+      << "     <DataItem Dimensions=\"" << dim << "\" NumberType=\"Float\" Precision=\"8\" "
+         "Format=\"XML\">" << spacing.str() << "</DataItem>\n"
+      << "    </Geometry>\n";
+    for (const std::string& name : scalar_names)
+      x << "    <Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+        << "     <DataItem Dimensions=\"" << cells.str() << "\" NumberType=\"Float\" "
+           "Precision=\"8\" Format=\"HDF\">" << file << ":/" << name << "</DataItem>\n"
+        << "    </Attribute>\n";
+    for (const std::string& name : vector_names)
+      x << "    <Attribute Name=\"" << name << "\" AttributeType=\"Vector\" Center=\"Cell\">\n"
+        << "     <DataItem Dimensions=\"" << cells.str() << " 3\" NumberType=\"Float\" "
+           "Precision=\"8\" Format=\"HDF\">" << file << ":/" << name << "</DataItem>\n"
+        << "    </Attribute>\n";
+    x << "   </Grid>\n";
+  }
+  x << "  </Grid>\n </Domain>\n</Xdmf>\n";
+  write_text_file(dir_ + "/fields.xmf", x.str());
+}
+
+// --- Particles -------------------------------------------------------------------------------
+
+std::string ParticleWriter::file_name(PetscInt step) { return step_file("particles", step); }
+
+void ParticleWriter::write(PetscInt step, double time, const ParticleArrays& particles) {
+  const std::string final_path = dir_ + "/" + file_name(step);
+  const std::string temporary = final_path + ".tmp";
+  const long long local = static_cast<long long>(particles.region.size());
+  if (particles.position.size() != 3 * particles.region.size() ||
+      particles.normal.size() != 3 * particles.region.size())
+    throw RunError("particle writer: inconsistent particle arrays");
+  long long offset = 0, total = 0;
+  MPI_Exscan(&local, &offset, 1, MPI_LONG_LONG, MPI_SUM, comm_);
+  if (rank_of(comm_) == 0) offset = 0;
+  MPI_Allreduce(&local, &total, 1, MPI_LONG_LONG, MPI_SUM, comm_);
+
+  const hid_t access = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_fapl_mpio(access, comm_, MPI_INFO_NULL);
+  const hid_t file = H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access);
+  H5Pclose(access);
+  if (file < 0) throw RunError("cannot create '" + temporary + "'");
+  const hid_t transfer = H5Pcreate(H5P_DATASET_XFER);
+  H5Pset_dxpl_mpio(transfer, H5FD_MPIO_COLLECTIVE);
+  bool ok = true;
+  // One dataset of `columns` values per particle, this rank's rows at `offset`.
+  auto write_dataset = [&](const char* name, hid_t type, const void* data, hsize_t columns) {
+    const hsize_t file_dims[2] = {static_cast<hsize_t>(total), columns};
+    const hid_t file_space = H5Screate_simple(columns > 1 ? 2 : 1, file_dims, nullptr);
+    const hid_t dataset = H5Dcreate2(file, name, type, file_space, H5P_DEFAULT, H5P_DEFAULT,
+                                     H5P_DEFAULT);
+    const hsize_t start[2] = {static_cast<hsize_t>(offset), 0};
+    const hsize_t count[2] = {static_cast<hsize_t>(local), columns};
+    const hid_t memory_space = H5Screate_simple(columns > 1 ? 2 : 1, count, nullptr);
+    if (local > 0) {
+      H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, count, nullptr);
+    } else {
+      H5Sselect_none(file_space);
+      H5Sselect_none(memory_space);
+    }
+    ok = ok && H5Dwrite(dataset, type, memory_space, file_space, transfer, data) >= 0;
+    H5Sclose(memory_space);
+    H5Sclose(file_space);
+    H5Dclose(dataset);
+  };
+  write_dataset("position", H5T_NATIVE_DOUBLE, particles.position.data(), 3);
+  write_dataset("normal", H5T_NATIVE_DOUBLE, particles.normal.data(), 3);
+  write_dataset("region", H5T_NATIVE_INT, particles.region.data(), 1);
+  H5Pclose(transfer);
+  ok = H5Fclose(file) >= 0 && ok;
+  int all_ok = ok ? 1 : 0;
+  MPI_Allreduce(MPI_IN_PLACE, &all_ok, 1, MPI_INT, MPI_MIN, comm_);
+  if (!all_ok) throw RunError("writing particles to '" + temporary + "' failed");
+  commit_file(comm_, temporary, final_path);
+  while (!history_.empty() && history_.back().step >= step) history_.pop_back();
+  history_.push_back({step, time, static_cast<PetscInt>(total)});
+  write_xdmf();
+}
+
+void ParticleWriter::write_xdmf() const {
+  if (rank_of(comm_) != 0) return;
+  std::ostringstream x;
+  x.precision(17);
+  x << kXdmfHeader
+    << "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const OutputRecord& record : history_) {
+    const std::string file = file_name(record.step);
+    const PetscInt n = record.count;
+    x << "   <Grid Name=\"step_" << record.step << "\" GridType=\"Uniform\">\n"
+      << "    <Time Value=\"" << record.time << "\"/>\n"
+      << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
+      << "    <Geometry GeometryType=\"XYZ\">\n"
+      << "     <DataItem Dimensions=\"" << n << " 3\" NumberType=\"Float\" Precision=\"8\" "
+         "Format=\"HDF\">" << file << ":/position</DataItem>\n"
+      << "    </Geometry>\n"
+      << "    <Attribute Name=\"normal\" AttributeType=\"Vector\" Center=\"Node\">\n"
+      << "     <DataItem Dimensions=\"" << n << " 3\" NumberType=\"Float\" Precision=\"8\" "
+         "Format=\"HDF\">" << file << ":/normal</DataItem>\n"
+      << "    </Attribute>\n"
+      << "    <Attribute Name=\"region\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+      << "     <DataItem Dimensions=\"" << n << "\" NumberType=\"Int\" Precision=\"4\" "
+         "Format=\"HDF\">" << file << ":/region</DataItem>\n"
+      << "    </Attribute>\n"
+      << "   </Grid>\n";
+  }
+  x << "  </Grid>\n </Domain>\n</Xdmf>\n";
+  write_text_file(dir_ + "/particles.xmf", x.str());
+}
+
+// --- Regions ---------------------------------------------------------------------------------
+
+namespace {
+const char* kRegionHeader =
+    "step,time,id,phase,volume,target_volume,centroid_x,centroid_y,centroid_z,velocity_x,"
+    "velocity_y,velocity_z\n";
+}
+
+void RegionCsv::open(bool restart, PetscInt last_step) {
+  if (rank_of(comm_) != 0) return;
+  std::string kept = kRegionHeader;
+  if (restart) {
+    // Keep whole rows of steps up to the checkpoint; drop later or torn rows.
+    std::ifstream in(path_);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      char* end = nullptr;
+      const long step = std::strtol(line.c_str(), &end, 10);
+      const size_t fields = static_cast<size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+      if (end != line.c_str() && *end == ',' && step <= last_step && fields == 12)
+        kept += line + "\n";
+    }
+  }
+  write_text_file(path_, kept);
+}
+
+void RegionCsv::append(PetscInt step, double time, const RegionTable& regions) {
+  if (rank_of(comm_) != 0) return;
+  std::ostringstream rows;
+  rows.precision(12);
+  for (const Region& r : regions.rows())
+    rows << step << "," << time << "," << r.id << "," << phase_name(r.phase) << "," << r.volume
+         << "," << r.target_volume << "," << r.centroid[0] << "," << r.centroid[1] << ","
+         << r.centroid[2] << "," << r.velocity[0] << "," << r.velocity[1] << ","
+         << r.velocity[2] << "\n";
+  std::FILE* file = std::fopen(path_.c_str(), "a");
+  if (!file) throw RunError("cannot append to '" + path_ + "': " + std::strerror(errno));
+  const std::string text = rows.str();
+  const bool ok = std::fwrite(text.data(), 1, text.size(), file) == text.size();
+  if (std::fclose(file) != 0 || !ok) throw RunError("cannot append to '" + path_ + "'");
+}
+
+}  // namespace mlsls

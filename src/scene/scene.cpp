@@ -1,0 +1,273 @@
+// make_scene (options -> primitives) and build_scene (primitives -> chi, phi, u, regions).
+#include "mlsls/scene/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "mlsls/core/error.hpp"
+#include "sphere_index.hpp"
+
+namespace mlsls {
+
+namespace {
+
+std::string point_text(const std::array<double, 3>& x, int dim) {
+  std::ostringstream out;
+  out << "(" << x[0] << ", " << x[1];
+  if (dim == 3) out << ", " << x[2];
+  out << ")";
+  return out.str();
+}
+
+// The built-in Plateau scene (paper Fig. 11/12): four soap bubbles in air, each moving
+// toward the centre; 2D at the corners of a square, 3D at the corners of a tetrahedron.
+void add_four_bubbles(const Parameters& p, Scene& scene) {
+  const int dim = static_cast<int>(p.dim);
+  std::array<double, 3> centre, extent;
+  for (int d = 0; d < 3; ++d) {
+    centre[d] = 0.5 * (p.lower[d] + p.upper[d]);
+    extent[d] = p.upper[d] - p.lower[d];
+  }
+  const double size = *std::min_element(extent.begin(), extent.begin() + dim);
+  const double radius = 0.15 * size;
+  const double spacing = 0.36 * size;  // centre-to-centre distance of neighbours
+  std::vector<std::array<double, 3>> directions;
+  if (dim == 2) {
+    directions = {{-1, -1, 0}, {1, -1, 0}, {-1, 1, 0}, {1, 1, 0}};
+  } else {
+    directions = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+  }
+  // Square: neighbours are spacing apart at offset spacing/2 per axis. Tetrahedron: edge
+  // length spacing at offset spacing/sqrt(8) per axis.
+  const double offset = dim == 2 ? 0.5 * spacing : spacing / std::sqrt(8.0);
+  for (size_t b = 0; b < directions.size(); ++b) {
+    Primitive s;
+    s.kind = Primitive::Kind::sphere;
+    s.phase = Phase::gas;
+    s.radius = radius;
+    double norm = 0.0;
+    for (int d = 0; d < dim; ++d) norm += directions[b][d] * directions[b][d];
+    norm = std::sqrt(norm);
+    for (int d = 0; d < dim; ++d) {
+      s.centre[d] = centre[d] + offset * directions[b][d];
+      s.velocity[d] = -p.scene.approach_speed * directions[b][d] / norm;
+    }
+    s.label = "bubble " + std::to_string(b + 1);
+    scene.primitives.push_back(s);
+  }
+}
+
+void check_inside_domain(const Primitive& s, const Parameters& p) {
+  const int dim = static_cast<int>(p.dim);
+  const double tolerance = 1e-12 * (p.upper[0] - p.lower[0]);
+  for (int d = 0; d < dim; ++d) {
+    bool outside = false;
+    if (s.kind == Primitive::Kind::sphere)
+      outside = s.centre[d] - s.radius < p.lower[d] - tolerance ||
+                s.centre[d] + s.radius > p.upper[d] + tolerance;
+    if (s.kind == Primitive::Kind::box)
+      outside = s.lower[d] < p.lower[d] - tolerance || s.upper[d] > p.upper[d] + tolerance ||
+                s.upper[d] <= s.lower[d];
+    if (outside)
+      throw InputError("scene: " + s.label + " falls outside the domain " +
+                       point_text(p.lower, dim) + " - " + point_text(p.upper, dim) +
+                       " (or is empty) in direction " + std::to_string(d));
+  }
+  if (s.kind == Primitive::Kind::half_space &&
+      (s.height <= p.lower[s.axis] || s.height >= p.upper[s.axis]))
+    throw InputError("-scene_liquid_below: height " + std::to_string(s.height) +
+                     " must lie inside the domain (" + std::to_string(p.lower[s.axis]) + ", " +
+                     std::to_string(p.upper[s.axis]) + ")");
+}
+
+}  // namespace
+
+Scene make_scene(const Parameters& p) {
+  const SceneParameters& o = p.scene;
+  const int dim = static_cast<int>(p.dim);
+  const double h = cell_size(p, 0);
+  Scene scene;
+  scene.ambient_phase = o.ambient_phase;
+  // Order sets precedence: tank, then boxes, then spheres.
+  if (o.liquid_below >= 0) {
+    Primitive tank;
+    tank.kind = Primitive::Kind::half_space;
+    tank.phase = Phase::liquid;
+    tank.axis = dim - 1;
+    tank.height = o.liquid_below;
+    tank.label = "liquid tank";
+    scene.primitives.push_back(tank);
+  }
+  for (size_t b = 0; b < o.boxes.size() / (2 * dim); ++b) {
+    Primitive box;
+    box.kind = Primitive::Kind::box;
+    box.phase = o.box_phase;
+    for (int d = 0; d < dim; ++d) {
+      box.lower[d] = o.boxes[2 * dim * b + d];
+      box.upper[d] = o.boxes[2 * dim * b + dim + d];
+    }
+    box.label = "box " + std::to_string(b + 1) + " of -scene_boxes";
+    scene.primitives.push_back(box);
+  }
+  std::vector<Primitive> spheres;
+  if (o.preset == ScenePreset::four_bubbles) {
+    Scene bubbles;
+    add_four_bubbles(p, bubbles);
+    spheres = bubbles.primitives;
+  }
+  for (size_t s = 0; s < o.spheres.size() / (dim + 1); ++s) {
+    Primitive sphere;
+    sphere.kind = Primitive::Kind::sphere;
+    sphere.phase = o.sphere_phase;
+    for (int d = 0; d < dim; ++d) sphere.centre[d] = o.spheres[(dim + 1) * s + d];
+    sphere.radius = o.spheres[(dim + 1) * s + dim];
+    if (!o.sphere_velocities.empty())
+      for (int d = 0; d < dim; ++d) sphere.velocity[d] = o.sphere_velocities[dim * s + d];
+    sphere.label = "sphere " + std::to_string(s + 1) + " of -scene_spheres";
+    if (!(sphere.radius > 0)) throw InputError("-scene_spheres: " + sphere.label + " has radius <= 0");
+    spheres.push_back(sphere);
+  }
+  if (!o.sphere_file.empty()) {
+    const std::vector<Primitive> listed = read_sphere_file(o.sphere_file, dim, o.sphere_phase);
+    spheres.insert(spheres.end(), listed.begin(), listed.end());
+  }
+  if (o.preset == ScenePreset::random_pack) {
+    std::array<double, 3> upper = p.upper;
+    if (o.liquid_below >= 0) upper[dim - 1] = o.liquid_below;  // bubbles under the surface
+    const std::vector<Primitive> pack =
+        random_pack(dim, o.bubbles, static_cast<unsigned long long>(o.seed), o.radius_min,
+                    o.radius_max, o.gap * h, p.lower, upper, o.sphere_phase);
+    spheres.insert(spheres.end(), pack.begin(), pack.end());
+  }
+  scene.primitives.insert(scene.primitives.end(), spheres.begin(), spheres.end());
+  for (const Primitive& s : scene.primitives) check_inside_domain(s, p);
+
+  // Spheres may touch other primitives but not each other: two bubbles in one place is not
+  // a scene. Checked through the same buckets the level set uses.
+  std::vector<const Primitive*> sphere_list;
+  for (const Primitive& s : scene.primitives)
+    if (s.kind == Primitive::Kind::sphere) sphere_list.push_back(&s);
+  const SphereIndex index(sphere_list, dim, p.lower, p.upper);
+  const std::pair<int, int> overlap = index.first_overlap();
+  if (overlap.first >= 0)
+    throw InputError("scene: " + sphere_list[overlap.first]->label + " and " +
+                     sphere_list[overlap.second]->label + " overlap");
+  return scene;
+}
+
+void build_scene(const Scene& scene, const Parameters& p, const Grid& grid, RegionTable& regions,
+                 Vec chi, Vec phi, Vec face_velocity) {
+  const int dim = grid.dim();
+  std::vector<const Primitive*> spheres;
+  std::vector<size_t> sphere_region;  // region index of each sphere
+  std::vector<size_t> others;         // primitive indices of boxes and half spaces
+  for (size_t i = 0; i < scene.primitives.size(); ++i) {
+    if (scene.primitives[i].kind == Primitive::Kind::sphere) {
+      spheres.push_back(&scene.primitives[i]);
+      sphere_region.push_back(i + 1);
+    } else {
+      others.push_back(i);
+    }
+  }
+  const SphereIndex index(spheres, dim, grid.lower(), grid.upper());
+
+  // Region of a point: the last primitive containing it (spheres come last).
+  auto region_at = [&](const std::array<double, 3>& x) -> size_t {
+    const int s = index.containing(x);
+    if (s >= 0) return sphere_region[s];
+    for (size_t k = others.size(); k-- > 0;)
+      if (scene.primitives[others[k]].signed_distance(x, dim) < 0) return others[k] + 1;
+    return 0;
+  };
+  // Distance from x, inside a box or tank, to that primitive's faces inside the domain
+  // (faces on the domain walls are walls, not interfaces).
+  auto interior_distance = [&](const Primitive& s, const std::array<double, 3>& x) {
+    if (s.kind == Primitive::Kind::half_space) return s.height - x[s.axis];
+    double best = std::numeric_limits<double>::infinity();
+    const double tolerance = 1e-12 * grid.h();
+    for (int d = 0; d < dim; ++d) {
+      if (s.lower[d] > grid.lower()[d] + tolerance) best = std::min(best, x[d] - s.lower[d]);
+      if (s.upper[d] < grid.upper()[d] - tolerance) best = std::min(best, s.upper[d] - x[d]);
+    }
+    return best;
+  };
+  // phi = -(distance to the nearest point of another region), paper 4.1.2.
+  auto level_set_at = [&](const std::array<double, 3>& x, size_t region) {
+    double distance = std::numeric_limits<double>::infinity();
+    if (region > 0) {
+      const Primitive& own = scene.primitives[region - 1];
+      if (own.kind == Primitive::Kind::sphere) return own.signed_distance(x, dim);
+      distance = interior_distance(own, x);
+    }
+    for (size_t k : others)
+      if (k + 1 > region) distance = std::min(distance, std::max(0.0, scene.primitives[k].signed_distance(x, dim)));
+    distance = std::min(distance, std::max(0.0, index.nearest_surface(x)));
+    // A region with no interface at all (a single-phase box): distance to the far wall.
+    if (!std::isfinite(distance)) {
+      distance = 0.0;
+      for (int d = 0; d < dim; ++d) distance += std::pow(grid.upper()[d] - grid.lower()[d], 2);
+      distance = std::sqrt(distance);
+    }
+    return -distance;
+  };
+
+  PetscScalar* chi_array = nullptr;
+  PetscScalar* phi_array = nullptr;
+  MLSLS_CALL(VecGetArray(chi, &chi_array));
+  MLSLS_CALL(VecGetArray(phi, &phi_array));
+  const CellRange& r = grid.owned();
+  PetscInt local = 0;
+  for (PetscInt k = r.begin[2]; k < r.end[2]; ++k)
+    for (PetscInt j = r.begin[1]; j < r.end[1]; ++j)
+      for (PetscInt i = r.begin[0]; i < r.end[0]; ++i, ++local) {
+        const std::array<double, 3> x = grid.cell_centre(i, j, k);
+        const size_t region = region_at(x);
+        chi_array[local] = static_cast<double>(region);
+        phi_array[local] = level_set_at(x, region);
+      }
+  MLSLS_CALL(VecRestoreArray(phi, &phi_array));
+  MLSLS_CALL(VecRestoreArray(chi, &chi_array));
+
+  // Face velocities: the initial velocity of the region at the face centre; zero normal
+  // velocity on the walls.
+  PetscInt fs[3] = {0, 0, 0}, fm[3] = {1, 1, 1};
+  MLSLS_CALL(DMDAGetCorners(grid.face_dm(), &fs[0], &fs[1], &fs[2], &fm[0], &fm[1], &fm[2]));
+  if (dim == 2) { fs[2] = 0; fm[2] = 1; }
+  PetscScalar* u = nullptr;
+  MLSLS_CALL(VecGetArray(face_velocity, &u));
+  local = 0;
+  for (PetscInt k = fs[2]; k < fs[2] + fm[2]; ++k)
+    for (PetscInt j = fs[1]; j < fs[1] + fm[1]; ++j)
+      for (PetscInt i = fs[0]; i < fs[0] + fm[0]; ++i, ++local) {
+        const PetscInt index3[3] = {i, j, k};
+        for (int c = 0; c < dim; ++c) {
+          double value = 0.0;
+          bool exists = true;  // faces beyond the last cell exist only for their own axis
+          for (int d = 0; d < dim; ++d)
+            if (d != c && index3[d] == grid.cells()[d]) exists = false;
+          const bool wall = index3[c] == 0 || index3[c] == grid.cells()[c];
+          if (exists && !wall) {
+            const size_t region = region_at(grid.face_centre(c, i, j, k));
+            if (region > 0) value = scene.primitives[region - 1].velocity[c];
+          }
+          u[dim * local + c] = value;
+        }
+      }
+  MLSLS_CALL(VecRestoreArray(face_velocity, &u));
+
+  // The region table, then its statistics.
+  std::vector<Region>& rows = regions.rows();
+  rows.assign(scene.primitives.size() + 1, Region{});
+  for (size_t i = 0; i < rows.size(); ++i) {
+    Region& row = rows[i];
+    row.id = static_cast<PetscInt>(i);
+    row.phase = i == 0 ? scene.ambient_phase : scene.primitives[i - 1].phase;
+    row.density = row.phase == Phase::liquid ? p.liquid_density : p.gas_density;
+    row.origin = i == 0 ? "ambient" : scene.primitives[i - 1].label;
+    if (i > 0) row.velocity = scene.primitives[i - 1].velocity;
+  }
+}
+
+}  // namespace mlsls

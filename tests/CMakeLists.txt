@@ -1,0 +1,39 @@
+# One GoogleTest binary per module; mlsls_add_mpi_test registers it on 1, 2 and 4 ranks, so
+# a halo or decomposition bug shows up as a rank-count mismatch.
+find_package(GTest REQUIRED)
+
+set(MLSLS_MPIEXEC ${MPIEXEC_EXECUTABLE})
+# Root in CI containers, and 4 ranks on 2 cores: both need Open MPI's consent.
+set(MLSLS_MPIEXEC_FLAGS --oversubscribe --allow-run-as-root)
+
+add_library(mlsls_test_main STATIC test_main.cpp)
+target_link_libraries(mlsls_test_main PUBLIC mlsls_lib GTest::gtest)
+
+function(mlsls_add_mpi_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;RANKS" ${ARGN})
+  if(NOT ARG_RANKS)
+    set(ARG_RANKS 1 2 4)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE mlsls_test_main)
+  target_compile_options(${name} PRIVATE ${MLSLS_WARNINGS})
+  foreach(n ${ARG_RANKS})
+    add_test(NAME ${name}.np${n}
+             COMMAND ${MLSLS_MPIEXEC} ${MLSLS_MPIEXEC_FLAGS} -n ${n} $<TARGET_FILE:${name}>)
+    set_tests_properties(${name}.np${n} PROPERTIES PROCESSORS ${n} TIMEOUT 600
+                         ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1")
+  endforeach()
+endfunction()
+
+mlsls_add_mpi_test(test_core SOURCES core/test_parameters.cpp)
+mlsls_add_mpi_test(test_grid SOURCES grid/test_grid.cpp)
+mlsls_add_mpi_test(test_scene SOURCES scene/test_scene.cpp)
+mlsls_add_mpi_test(test_io SOURCES io/test_output.cpp io/test_checkpoint.cpp)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mls/test_mls.cpp)
+  mlsls_add_mpi_test(test_mls SOURCES mls/test_mls.cpp RANKS 1)
+endif()
+
+# The program as a user runs it: bad input must fail with a message naming the cause.
+add_subdirectory(cli)
+# ParaView opens what we write (skipped where pvpython is not installed).
+add_subdirectory(paraview)
