@@ -74,8 +74,8 @@ void fit_and_project_batch_gpu(int dim, const CellListView& cells, const Particl
   if (dim != 2 && dim != 3) throw std::invalid_argument("fit_and_project_batch_gpu: dim");
   if (queries.count <= 0) return;
   const std::size_t particle_count = static_cast<std::size_t>(particles.count);
-  const std::size_t cell_total = static_cast<std::size_t>(cells.cell_count[0]) *
-                                 cells.cell_count[1] * cells.cell_count[2];
+  const std::size_t cell_total =
+      static_cast<std::size_t>(cells.cell_count[0]) * cells.cell_count[1] * cells.cell_count[2];
   // Device copies of every array the views point to.
   DeviceArray<int> cell_start(cells.cell_start, cell_total + 1);
   DeviceArray<int> sorted_particle(cells.sorted_particle, particle_count);
@@ -89,8 +89,7 @@ void fit_and_project_batch_gpu(int dim, const CellListView& cells, const Particl
                      particle_count * sizeof(double), cudaMemcpyHostToDevice),
           "copy normals");
     check(cudaMemcpy(query_coordinates.get() + d * static_cast<std::size_t>(queries.count),
-                     queries.coordinate[d], queries.count * sizeof(double),
-                     cudaMemcpyHostToDevice),
+                     queries.coordinate[d], queries.count * sizeof(double), cudaMemcpyHostToDevice),
           "copy queries");
   }
   DeviceArray<SurfaceResult> device_results(static_cast<std::size_t>(queries.count));

@@ -8,6 +8,7 @@ set(MLSLS_MPIEXEC_FLAGS --oversubscribe --allow-run-as-root)
 
 add_library(mlsls_test_main STATIC test_main.cpp)
 target_link_libraries(mlsls_test_main PUBLIC mlsls_lib GTest::gtest)
+target_include_directories(mlsls_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 function(mlsls_add_mpi_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;RANKS" ${ARGN})

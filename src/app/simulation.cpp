@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mlsls/core/error.hpp"
+#include "mlsls/core/log_stage.hpp"
 #include "mlsls/flow/prescribed_velocity.hpp"
 #include "mlsls/io/checkpoint.hpp"
 #include "mlsls/scene/scene.hpp"
@@ -14,9 +15,9 @@ namespace mlsls {
 
 Simulation::Simulation(MPI_Comm comm, const Parameters& parameters)
     : comm_(comm), parameters_(parameters) {
-  MLSLS_CALL(PetscLogStageRegister("setup", &stage_setup_));
-  MLSLS_CALL(PetscLogStageRegister("prescribed_velocity", &stage_prescribed_velocity_));
-  MLSLS_CALL(PetscLogStageRegister("write_output", &stage_write_output_));
+  stage_setup_ = log_stage("setup");
+  stage_prescribed_velocity_ = log_stage("prescribed_velocity");
+  stage_write_output_ = log_stage("write_output");
   grid_ = std::make_unique<Grid>(comm, parameters_);
   auto create = [&](DM dm, const char* name, Vec* v) {
     MLSLS_CALL(DMCreateGlobalVector(dm, v));

@@ -115,8 +115,8 @@ QueryStorage to_storage(const std::vector<std::array<double, 3>>& points) {
   return storage;
 }
 
-CaseErrors run_case(const CurvatureBenchOptions& options, int dim, bool ellipse,
-                    double d_over_h, double noise, std::uint64_t seed) {
+CaseErrors run_case(const CurvatureBenchOptions& options, int dim, bool ellipse, double d_over_h,
+                    double noise, std::uint64_t seed) {
   const double h = 1.0;  // lengths in units of the grid spacing
   std::mt19937_64 rng(seed);
   SurfaceParams params;
@@ -137,8 +137,7 @@ CaseErrors run_case(const CurvatureBenchOptions& options, int dim, bool ellipse,
     const ParticleSet particles = sample_surface(shape, sampling);
     errors.particles += particles.size();
     CellList cells;
-    cells.build_around_particles(dim, kSearchRadiusFactor * params.fit_radius,
-                                 particles.view());
+    cells.build_around_particles(dim, kSearchRadiusFactor * params.fit_radius, particles.view());
 
     // Curvature and normals at the grid-line crossings x_theta.
     const auto crossings = grid_line_crossings(shape, h, origin);
@@ -188,8 +187,8 @@ CaseErrors run_case(const CurvatureBenchOptions& options, int dim, bool ellipse,
 
 }  // namespace
 
-bool parse_curvature_bench_args(int argc, const char* const* argv,
-                                CurvatureBenchOptions& options, std::string& error) {
+bool parse_curvature_bench_args(int argc, const char* const* argv, CurvatureBenchOptions& options,
+                                std::string& error) {
   for (int i = 0; i < argc; ++i) {
     std::string key = argv[i];
     if (key == "-table" || key == "-no_table") {
@@ -203,21 +202,36 @@ bool parse_curvature_bench_args(int argc, const char* const* argv,
     key = key.substr(1);
     const std::string value = argv[++i];
     bool ok = true;
-    if (key == "dims") ok = parse_list(value, options.dims);
-    else if (key == "d_over_h_2d") ok = parse_list(value, options.d_over_h_2d);
-    else if (key == "d_over_h_3d") ok = parse_list(value, options.d_over_h_3d);
-    else if (key == "shapes") ok = parse_list(value, options.shapes);
-    else if (key == "normal_noise") ok = parse_list(value, options.normal_noise);
-    else if (key == "tangential_jitter") ok = parse_value(value, options.tangential_jitter);
-    else if (key == "spacing_over_h") ok = parse_value(value, options.spacing_over_h);
-    else if (key == "r_mls") ok = parse_value(value, options.r_mls);
-    else if (key == "passes") ok = parse_value(value, options.passes);
-    else if (key == "band_over_h") ok = parse_value(value, options.band_over_h);
-    else if (key == "ellipse_aspect") ok = parse_value(value, options.ellipse_aspect);
-    else if (key == "samples_2d") ok = parse_value(value, options.samples_2d);
-    else if (key == "samples_3d") ok = parse_value(value, options.samples_3d);
-    else if (key == "seed") ok = parse_value(value, options.seed);
-    else if (key == "backend") ok = parse_value(value, options.backend);
+    if (key == "dims")
+      ok = parse_list(value, options.dims);
+    else if (key == "d_over_h_2d")
+      ok = parse_list(value, options.d_over_h_2d);
+    else if (key == "d_over_h_3d")
+      ok = parse_list(value, options.d_over_h_3d);
+    else if (key == "shapes")
+      ok = parse_list(value, options.shapes);
+    else if (key == "normal_noise")
+      ok = parse_list(value, options.normal_noise);
+    else if (key == "tangential_jitter")
+      ok = parse_value(value, options.tangential_jitter);
+    else if (key == "spacing_over_h")
+      ok = parse_value(value, options.spacing_over_h);
+    else if (key == "r_mls")
+      ok = parse_value(value, options.r_mls);
+    else if (key == "passes")
+      ok = parse_value(value, options.passes);
+    else if (key == "band_over_h")
+      ok = parse_value(value, options.band_over_h);
+    else if (key == "ellipse_aspect")
+      ok = parse_value(value, options.ellipse_aspect);
+    else if (key == "samples_2d")
+      ok = parse_value(value, options.samples_2d);
+    else if (key == "samples_3d")
+      ok = parse_value(value, options.samples_3d);
+    else if (key == "seed")
+      ok = parse_value(value, options.seed);
+    else if (key == "backend")
+      ok = parse_value(value, options.backend);
     else {
       error = "unknown option -" + key;
       return false;
@@ -268,8 +282,8 @@ int run_curvature_bench(const CurvatureBenchOptions& options, std::FILE* out) {
     for (const std::string& shape_kind : options.shapes)
       for (double noise : options.normal_noise) {
         const bool ellipse = shape_kind == "ellipse";
-        const std::string shape = ellipse ? (dim == 2 ? "ellipse" : "ellipsoid")
-                                          : (dim == 2 ? "circle" : "sphere");
+        const std::string shape =
+            ellipse ? (dim == 2 ? "ellipse" : "ellipsoid") : (dim == 2 ? "circle" : "sphere");
         for (double d_over_h : dim == 2 ? options.d_over_h_2d : options.d_over_h_3d) {
           const CaseErrors e = run_case(options, dim, ellipse, d_over_h, noise, case_seed++);
           const double points = std::max<long>(1, e.curvature_points);
@@ -302,18 +316,17 @@ int run_curvature_bench(const CurvatureBenchOptions& options, std::FILE* out) {
                  a.shape.c_str(), a.dim, a.noise, a.d_over_h, b.d_over_h, order);
   }
   if (options.table) {
-    std::fprintf(out,
-                 "# %-9s %3s %6s %7s %10s %10s %6s %10s %10s %10s %9s %9s\n", "shape", "dim",
-                 "noise", "D/h", "rms_rel", "max_rel", "order", "normal_rad", "dist/h",
-                 "particles", "fits/s", "failed");
+    std::fprintf(out, "# %-9s %3s %6s %7s %10s %10s %6s %10s %10s %10s %9s %9s\n", "shape", "dim",
+                 "noise", "D/h", "rms_rel", "max_rel", "order", "normal_rad", "dist/h", "particles",
+                 "fits/s", "failed");
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const Row& r = rows[i];
       char order[16] = "     -";
       if (i > 0 && rows[i - 1].shape == r.shape && rows[i - 1].noise == r.noise &&
           rows[i - 1].dim == r.dim)
-        std::snprintf(order, sizeof order, "%6.2f",
-                      std::log(rows[i - 1].rms / r.rms) / std::log(r.d_over_h /
-                                                                   rows[i - 1].d_over_h));
+        std::snprintf(
+            order, sizeof order, "%6.2f",
+            std::log(rows[i - 1].rms / r.rms) / std::log(r.d_over_h / rows[i - 1].d_over_h));
       std::fprintf(out, "# %-9s %3d %6.3f %7.1f %10.3e %10.3e %6s %10.3e %10.3e %10ld %9.3e %9ld\n",
                    r.shape.c_str(), r.dim, r.noise, r.d_over_h, r.rms, r.max, order, r.normal,
                    r.distance, r.particles, r.fits_per_s, r.failed);

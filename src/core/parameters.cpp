@@ -272,9 +272,10 @@ void require_no_unused_options() {
   for (PetscInt i = 0; i < count; ++i) {
     unused += std::string(unused.empty() ? "" : ", ") + "-" + names[i];
   }
+  const PetscInt unused_count = count;
   MLSLS_CALL(PetscOptionsLeftRestore(nullptr, &count, &names, &values));
-  if (count > 0)
-    throw InputError("unknown or unused option" + std::string(count > 1 ? "s " : " ") + unused +
+  if (unused_count > 0)
+    throw InputError("unknown or unused option" + std::string(unused_count > 1 ? "s " : " ") + unused +
                      " (see -help)");
 }
 

@@ -115,7 +115,6 @@ void FieldWriter::write(PetscInt step, double time, const std::vector<Vec>& scal
 void FieldWriter::write_xdmf(const std::vector<std::string>& scalar_names,
                              const std::vector<std::string>& vector_names) const {
   if (rank_of(grid_.comm()) != 0) return;
-  const int dim = grid_.dim();
   const auto& n = grid_.cells();
   const auto& lo = grid_.lower();
   const double h = grid_.h();
@@ -123,18 +122,12 @@ void FieldWriter::write_xdmf(const std::vector<std::string>& scalar_names,
   cells.precision(17);
   origin.precision(17);
   spacing.precision(17);
-  // XDMF lists the slowest axis first: z y x.
-  if (dim == 3) {
-    cells << n[2] << " " << n[1] << " " << n[0];
-    nodes << n[2] + 1 << " " << n[1] + 1 << " " << n[0] + 1;
-    origin << lo[2] << " " << lo[1] << " " << lo[0];
-    spacing << h << " " << h << " " << h;
-  } else {
-    cells << n[1] << " " << n[0];
-    nodes << n[1] + 1 << " " << n[0] + 1;
-    origin << lo[1] << " " << lo[0];
-    spacing << h << " " << h;
-  }
+  // XDMF lists the slowest axis first: z y x. A 2D grid is written as one layer of cells
+  // (ParaView places a 2DCoRectMesh in the y-z plane, not the x-y plane).
+  cells << n[2] << " " << n[1] << " " << n[0];
+  nodes << n[2] + 1 << " " << n[1] + 1 << " " << n[0] + 1;
+  origin << lo[2] << " " << lo[1] << " " << lo[0];
+  spacing << h << " " << h << " " << h;
   std::ostringstream x;
   x.precision(17);
   x << kXdmfHeader << "  <Grid Name=\"fields\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
@@ -142,12 +135,12 @@ void FieldWriter::write_xdmf(const std::vector<std::string>& scalar_names,
     const std::string file = file_name(record.step);
     x << "   <Grid Name=\"step_" << record.step << "\" GridType=\"Uniform\">\n"
       << "    <Time Value=\"" << record.time << "\"/>\n"
-      << "    <Topology TopologyType=\"" << dim << "DCoRectMesh\" Dimensions=\"" << nodes.str()
+      << "    <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << nodes.str()
       << "\"/>\n"
-      << "    <Geometry GeometryType=\"" << (dim == 3 ? "ORIGIN_DXDYDZ" : "ORIGIN_DXDY") << "\">\n"
-      << "     <DataItem Dimensions=\"" << dim << "\" NumberType=\"Float\" Precision=\"8\" "
+      << "    <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
+      << "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" "
          "Format=\"XML\">" << origin.str() << "</DataItem>\n"
-      << "     <DataItem Dimensions=\"" << dim << "\" NumberType=\"Float\" Precision=\"8\" "
+      << "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" "
          "Format=\"XML\">" << spacing.str() << "</DataItem>\n"
       << "    </Geometry>\n";
     for (const std::string& name : scalar_names)

@@ -43,8 +43,7 @@ void random_rotation(std::mt19937_64& rng, double (&rotation)[3][3]) {
 
 // Adds the particle at parameter point u (2D: unit circle, 3D: unit sphere), mapped to the
 // ellipsoid x = c + a u, with its exact normal and an optional normal offset.
-void add_mapped_particle(const Ellipsoid& shape, const double* u, double offset,
-                         ParticleSet& set) {
+void add_mapped_particle(const Ellipsoid& shape, const double* u, double offset, ParticleSet& set) {
   double x[3] = {0, 0, 0}, n[3] = {0, 0, 0};
   for (int d = 0; d < shape.dim; ++d) x[d] = shape.centre[d] + shape.semi_axis[d] * u[d];
   exact_normal(shape, x, n);
@@ -56,8 +55,8 @@ ParticleSet sample_ellipse(const Ellipsoid& shape, const SamplingOptions& option
                            std::mt19937_64& rng) {
   const double a = shape.semi_axis[0], b = shape.semi_axis[1];
   // Arc length s(theta) of (a cos theta, b sin theta) by the trapezoidal rule on a fine table.
-  const int table = std::max(4096, static_cast<int>(64.0 * 2 * kPi * std::max(a, b) /
-                                                     options.spacing));
+  const int table =
+      std::max(4096, static_cast<int>(64.0 * 2 * kPi * std::max(a, b) / options.spacing));
   std::vector<double> arc(table + 1, 0.0);
   auto speed = [&](double theta) { return std::hypot(a * std::sin(theta), b * std::cos(theta)); };
   const double step = 2 * kPi / table;
@@ -75,7 +74,8 @@ ParticleSet sample_ellipse(const Ellipsoid& shape, const SamplingOptions& option
   for (int k = 0; k < count; ++k) {
     const double jitter = options.tangential_jitter * (2.0 * uniform(rng) - 1.0);
     double s = std::fmod((k + phase + jitter) * arc_step + perimeter, perimeter);
-    const int cell = static_cast<int>(std::upper_bound(arc.begin(), arc.end(), s) - arc.begin()) - 1;
+    const int cell =
+        static_cast<int>(std::upper_bound(arc.begin(), arc.end(), s) - arc.begin()) - 1;
     const int i = std::min(std::max(cell, 0), table - 1);
     const double theta = (i + (s - arc[i]) / (arc[i + 1] - arc[i])) * step;
     const double u[2] = {std::cos(theta), std::sin(theta)};
@@ -231,13 +231,12 @@ std::vector<std::array<double, 3>> grid_line_crossings(const Ellipsoid& shape, d
   std::vector<std::array<double, 3>> points;
   // Index range of cell centres origin + (i + 1/2) h inside [c - a, c + a] along direction e.
   auto first = [&](int e) {
-    return static_cast<int>(std::ceil((shape.centre[e] - shape.semi_axis[e] - origin[e]) / spacing -
-                                      0.5));
+    return static_cast<int>(
+        std::ceil((shape.centre[e] - shape.semi_axis[e] - origin[e]) / spacing - 0.5));
   };
   auto last = [&](int e) {
-    return static_cast<int>(std::floor((shape.centre[e] + shape.semi_axis[e] - origin[e]) /
-                                           spacing -
-                                       0.5));
+    return static_cast<int>(
+        std::floor((shape.centre[e] + shape.semi_axis[e] - origin[e]) / spacing - 0.5));
   };
   for (int d = 0; d < dim; ++d) {  // lines parallel to axis d
     const int e1 = (d + 1) % dim, e2 = (d + 2) % dim;

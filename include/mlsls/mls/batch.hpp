@@ -43,8 +43,8 @@ MLSLS_INLINE void store_surface_sample(const SurfaceSample<Dim>& sample, Surface
 // The per-query body shared by the CPU loop and the CUDA kernel.
 template <int Dim>
 MLSLS_INLINE void evaluate_query(const CellListView& cells, const ParticleView& particles,
-                                 const QueryPoints& queries, int index,
-                                 const SurfaceParams& params, SurfaceResult& result) {
+                                 const QueryPoints& queries, int index, const SurfaceParams& params,
+                                 SurfaceResult& result) {
   Vec<Dim> x;
   for (int d = 0; d < Dim; ++d) x[d] = queries.coordinate[d][index];
   store_surface_sample(query_surface(cells, particles, x, params), result);

@@ -16,10 +16,10 @@
 namespace mlsls::mls {
 
 struct CellListView {
-  double origin[3] = {0.0, 0.0, 0.0};  // lower corner of cell (0, 0, 0)
-  double cell_size = 1.0;              // edge length of the cubic cells
-  int cell_count[3] = {1, 1, 1};       // cells per direction (1 in z for 2D)
-  const int* cell_start = nullptr;     // cell_count product + 1 offsets
+  double origin[3] = {0.0, 0.0, 0.0};    // lower corner of cell (0, 0, 0)
+  double cell_size = 1.0;                // edge length of the cubic cells
+  int cell_count[3] = {1, 1, 1};         // cells per direction (1 in z for 2D)
+  const int* cell_start = nullptr;       // cell_count product + 1 offsets
   const int* sorted_particle = nullptr;  // particle indices grouped by cell
 };
 
@@ -99,9 +99,9 @@ MLSLS_INLINE int find_closest_particle(const CellListView& cells, const Particle
           const int q = cells.sorted_particle[m];
           const Vec<Dim> d = particle_position<Dim>(particles, q) - x;
           const double squared = dot(d, d);
-          const bool closer = best < 0 ? squared <= best_squared
-                                       : (squared < best_squared ||
-                                          (squared == best_squared && q < best));
+          const bool closer =
+              best < 0 ? squared <= best_squared
+                       : (squared < best_squared || (squared == best_squared && q < best));
           if (closer) {
             best_squared = squared;
             best = q;

@@ -29,8 +29,8 @@ template <int Dim>
 constexpr int kHeightCoefficients = Dim == 2 ? 3 : 6;
 
 struct FitParams {
-  double radius = 0.0;             // kernel support r (length units); 0 is invalid
-  double min_pivot_ratio = 1e-9;   // LDL^T pivot ratio below which the fit is degenerate
+  double radius = 0.0;            // kernel support r (length units); 0 is invalid
+  double min_pivot_ratio = 1e-9;  // LDL^T pivot ratio below which the fit is degenerate
 };
 
 // Wendland C2 kernel W(q) = (1 - q)^4 (1 + 4 q) for q = d / r < 1, else 0. W(0) = 1.
@@ -168,15 +168,14 @@ MLSLS_INLINE FitStatus fit_height_function(const ParticleView& particles, const 
     for (int j = i + 1; j < n; ++j) matrix[i][j] = matrix[j][i];
 
   double alpha[n];
-  const SolveStatus solve =
-      solve_symmetric_positive_definite<n>(matrix, rhs, alpha, params.min_pivot_ratio,
-                                           &fit.pivot_ratio);
+  const SolveStatus solve = solve_symmetric_positive_definite<n>(
+      matrix, rhs, alpha, params.min_pivot_ratio, &fit.pivot_ratio);
   if (solve != SolveStatus::ok) return FitStatus::degenerate;
   for (int k = 0; k < n; ++k) {
     const int degree = detail::basis_degree(Dim, k);
     // scaled: w/r = sum alpha_k (s/r)^deg  =>  c_k = alpha_k r^(1 - deg)
-    fit.coefficient[k] = degree == 0 ? alpha[k] * radius
-                                     : (degree == 1 ? alpha[k] : alpha[k] * inverse_radius);
+    fit.coefficient[k] =
+        degree == 0 ? alpha[k] * radius : (degree == 1 ? alpha[k] : alpha[k] * inverse_radius);
   }
   return FitStatus::ok;
 }

@@ -20,7 +20,9 @@ void fit_and_project_batch_gpu(int dim, const CellListView& cells, const Particl
 
 #else
 
-inline bool mls_gpu_available() { return false; }
+inline bool mls_gpu_available() {
+  return false;
+}
 
 #endif
 

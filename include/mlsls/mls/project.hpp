@@ -28,14 +28,14 @@ struct ProjectionParams {
 // A point on the fitted surface with its geometry.
 template <int Dim>
 struct SurfacePoint {
-  Vec<Dim> foot;       // global position on the fitted surface
-  Vec<Dim> normal;     // unit normal at the foot (global)
-  double curvature;    // kappa = div N, see the file header
-  double metric[3];    // g_ss, g_st, g_tt (2D: g_ss only, others 0)
+  Vec<Dim> foot;               // global position on the fitted surface
+  Vec<Dim> normal;             // unit normal at the foot (global)
+  double curvature;            // kappa = div N, see the file header
+  double metric[3];            // g_ss, g_st, g_tt (2D: g_ss only, others 0)
   double tangential[Dim - 1];  // local (s[, t]) of the foot
-  int iterations;      // Newton iterations used
-  bool converged;      // Newton step fell below the tolerance
-  bool adjusted;       // foot clamped back into the particle cloud (Algorithm 1 line 8)
+  int iterations;              // Newton iterations used
+  bool converged;              // Newton step fell below the tolerance
+  bool adjusted;               // foot clamped back into the particle cloud (Algorithm 1 line 8)
 };
 
 // Geometry of the graph at given tangential coordinates.

@@ -21,7 +21,7 @@ struct Ellipsoid {
 };
 
 struct SamplingOptions {
-  double spacing = 0.5;           // target distance between neighbouring particles
+  double spacing = 0.5;            // target distance between neighbouring particles
   double tangential_jitter = 0.0;  // random tangential shift, fraction of spacing (uniform +-)
   double normal_noise = 0.0;       // standard deviation of the normal offset (length units)
   std::uint64_t seed = 1;

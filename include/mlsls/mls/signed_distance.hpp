@@ -1,5 +1,6 @@
 // Signed distance, normal, curvature and metric from a region's particles at a point x_c,
-// following the paper's Algorithm 1 (section 4.2.2, Appendix B):
+// following the paper's Algorithm 1 (section 4.2.2; its Appendix B is not in our copy of the
+// paper, so the sharp-feature adjustment of line 8 is our own, see project.hpp):
 //   2  closest particle p (position x_p, normal n_p) within r_cp, else nothing (line 4)
 //   6  fit the local quadratic surface at x_p over neighbours with n_p . n_q > 0
 //   7  Newton-project x_c onto it -> x_proj
@@ -25,12 +26,12 @@ namespace mlsls::mls {
 
 enum class SurfaceStatus : int {
   ok = 0,
-  adjusted = 1,               // ok, but the foot was pulled back into the particle cloud
-  no_particle_in_range = 2,   // no particle within r_cp (Algorithm 1 line 4): no value
-  too_few_neighbours = 3,     // fit impossible: phi from the closest particle (line 13)
-  degenerate = 4,             // collinear/coincident neighbours: phi from closest particle
-  neighbour_overflow = 5,     // more neighbours than the buffer holds: phi from particle
-  not_converged = 6,          // Newton did not converge: values from the last iterate
+  adjusted = 1,              // ok, but the foot was pulled back into the particle cloud
+  no_particle_in_range = 2,  // no particle within r_cp (Algorithm 1 line 4): no value
+  too_few_neighbours = 3,    // fit impossible: phi from the closest particle (line 13)
+  degenerate = 4,            // collinear/coincident neighbours: phi from closest particle
+  neighbour_overflow = 5,    // more neighbours than the buffer holds: phi from particle
+  not_converged = 6,         // Newton did not converge: values from the last iterate
 };
 
 // True when distance, normal and curvature come from a valid fit.
@@ -41,10 +42,17 @@ MLSLS_INLINE bool has_surface_geometry(SurfaceStatus status) {
 // Most neighbours one query may gather (the buffer lives on the stack / in GPU local memory).
 constexpr int kMaxSurfaceNeighbours = 512;
 
+// Default MLS kernel radius r_mls in grid cells (r = r_mls h), chosen by `mlsls-bench
+// curvature` with particles at spacing h/2: r_mls = 2 meets the height-function curvature
+// references (2D 0.89/0.22/0.055 % vs 1.4/0.31/0.076 % at D/h 12.8/25.6/51.2; 3D 1.1/0.28 %
+// vs 4.4/0.80 %) and is half as sensitive to position noise as r_mls = 1.5; larger radii
+// raise the O((r / R)^2) bias of the quadratic (r_mls = 2.5 reaches 1.39 % at D/h 12.8).
+constexpr double kDefaultMlsRadiusCells = 2.0;
+
 struct SurfaceParams {
-  double fit_radius = 0.0;      // kernel support r = r_mls * h
-  double closest_radius = 0.0;  // r_cp: closest particles farther than this give no value
-  int passes = 2;               // 1: fit at x_p only; 2: refit centred at the first foot
+  double fit_radius = 0.0;        // kernel support r = r_mls * h
+  double closest_radius = 0.0;    // r_cp: closest particles farther than this give no value
+  int passes = 2;                 // 1: fit at x_p only; 2: refit centred at the first foot
   double min_pivot_ratio = 1e-9;  // degeneracy threshold of the normal equations
   ProjectionParams projection;
 };
@@ -56,13 +64,13 @@ constexpr double kSearchRadiusFactor = 1.25;
 
 template <int Dim>
 struct SurfaceSample {
-  double signed_distance;   // phi(x_c) of Algorithm 1
-  Vec<Dim> foot;            // x_proj (or x_p when the fit failed)
-  Vec<Dim> normal;          // n_proj (or n_p when the fit failed)
-  double curvature;         // div n at the foot (0 when the fit failed)
-  double metric[3];         // first fundamental form g_ss, g_st, g_tt in the fit frame
-  int closest_particle;     // p, or -1
-  int neighbours;           // particles gathered within the search radius of x_p
+  double signed_distance;  // phi(x_c) of Algorithm 1
+  Vec<Dim> foot;           // x_proj (or x_p when the fit failed)
+  Vec<Dim> normal;         // n_proj (or n_p when the fit failed)
+  double curvature;        // div n at the foot (0 when the fit failed)
+  double metric[3];        // first fundamental form g_ss, g_st, g_tt in the fit frame
+  int closest_particle;    // p, or -1
+  int neighbours;          // particles gathered within the search radius of x_p
   SurfaceStatus status;
 };
 
@@ -174,8 +182,8 @@ MLSLS_INLINE SurfaceSample<Dim> query_surface(const CellListView& cells,
   const int count = gather_neighbours(cells, particles, xp, kSearchRadiusFactor * params.fit_radius,
                                       neighbours, kMaxSurfaceNeighbours);
   if (count > kMaxSurfaceNeighbours) {
-    SurfaceSample<Dim> sample = detail::sample_from_particle(particles, closest, x,
-                                                             SurfaceStatus::neighbour_overflow);
+    SurfaceSample<Dim> sample =
+        detail::sample_from_particle(particles, closest, x, SurfaceStatus::neighbour_overflow);
     sample.neighbours = count;
     return sample;
   }

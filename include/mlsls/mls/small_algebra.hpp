@@ -70,7 +70,9 @@ MLSLS_INLINE Vec<3> cross(const Vec<3>& a, const Vec<3>& b) {
 }
 
 // The scalar 2D cross product a x b = a_x b_y - a_y b_x.
-MLSLS_INLINE double cross(const Vec<2>& a, const Vec<2>& b) { return a[0] * b[1] - a[1] * b[0]; }
+MLSLS_INLINE double cross(const Vec<2>& a, const Vec<2>& b) {
+  return a[0] * b[1] - a[1] * b[0];
+}
 
 // Result of factorising a symmetric matrix.
 enum class SolveStatus : int {

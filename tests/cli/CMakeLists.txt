@@ -1,0 +1,32 @@
+# mlsls as a user runs it, on 2 ranks: bad input fails with a message naming the cause.
+set(RUN ${MLSLS_MPIEXEC} ${MLSLS_MPIEXEC_FLAGS} -n 2 $<TARGET_FILE:mlsls>)
+set(EXPECT bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh)
+set(CLI_DIR ${CMAKE_CURRENT_BINARY_DIR})
+file(WRITE ${CLI_DIR}/malformed.opts "-dim two\n")
+file(WRITE ${CLI_DIR}/bad_spheres.csv "0.3,0.3,0.1\n0.5,0.5\n")
+
+function(mlsls_cli_error name regex)
+  add_test(NAME cli.${name} COMMAND ${EXPECT} "${regex}" ${RUN} -output_dir ${CLI_DIR}/out_${name} ${ARGN})
+endfunction()
+
+mlsls_cli_error(dimension_out_of_range "-dim: must be 2 or 3" -dim 4)
+mlsls_cli_error(negative_size "-grid_cells: need at least 4" -grid_cells -5)
+mlsls_cli_error(zero_cells "-grid_cells: need at least 4" -grid_cells 0)
+mlsls_cli_error(unknown_option "unknown or unused option -grdi_cells" -grdi_cells 64)
+mlsls_cli_error(missing_options_file "nothere.opts" -options_file ${CLI_DIR}/nothere.opts)
+mlsls_cli_error(malformed_options_file "two" -options_file ${CLI_DIR}/malformed.opts)
+mlsls_cli_error(missing_sphere_file "cannot open '.*nothere.csv'" -scene primitives
+                -scene_sphere_file ${CLI_DIR}/nothere.csv)
+mlsls_cli_error(malformed_sphere_file "bad_spheres.csv:2: expected" -scene primitives
+                -scene_sphere_file ${CLI_DIR}/bad_spheres.csv)
+mlsls_cli_error(scene_outside_domain "sphere 1 of -scene_spheres falls outside the domain"
+                -scene primitives -scene_spheres 0.95,0.5,0.1)
+mlsls_cli_error(overlapping_bubbles "overlap" -scene primitives -scene_spheres 0.4,0.5,0.1,0.45,0.5,0.1)
+mlsls_cli_error(missing_restart "-restart: cannot open" -restart ${CLI_DIR}/nothere.h5)
+
+add_test(NAME cli.failed_runs_leave_output_untouched
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/untouched_output.sh ${MLSLS_MPIEXEC}
+                 ${MLSLS_MPIEXEC_FLAGS} -n 2 -- $<TARGET_FILE:mlsls>)
+add_test(NAME cli.help_lists_options_with_units COMMAND ${RUN} -help)
+set_tests_properties(cli.help_lists_options_with_units PROPERTIES
+  PASS_REGULAR_EXPRESSION "-grid_cells.*-domain_upper.*\\(m\\).*-surface_tension.*\\(N/m\\)")

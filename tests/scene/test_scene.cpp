@@ -1,0 +1,227 @@
+// Scenes: chi and phi from primitives against closed-form distances, identical fields on any
+// rank count, reproducible random packs, sphere files, and scenes that cannot be built.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sys/stat.h>
+#include <limits>
+
+#include "mlsls/app/simulation.hpp"
+#include "mlsls/core/error.hpp"
+#include "mlsls/scene/scene.hpp"
+#include "support/test_support.hpp"
+
+namespace mlsls {
+namespace {
+
+struct SceneFields {
+  std::vector<double> chi, phi, velocity;
+  size_t regions = 0;
+};
+
+// Builds the scene of `options` on `comm` and returns its fields in natural order.
+SceneFields build(const std::string& options, MPI_Comm comm) {
+  const Parameters p = testing::parameters_from(options, comm);
+  Grid grid(comm, p);
+  Vec chi, phi, u;
+  DMCreateGlobalVector(grid.cell_dm(), &chi);
+  DMCreateGlobalVector(grid.cell_dm(), &phi);
+  DMCreateGlobalVector(grid.face_dm(), &u);
+  RegionTable regions;
+  build_scene(make_scene(p), p, grid, regions, chi, phi, u);
+  SceneFields f{testing::gather_natural(grid.cell_dm(), chi),
+                testing::gather_natural(grid.cell_dm(), phi),
+                testing::gather_natural(grid.face_dm(), u), regions.size()};
+  VecDestroy(&chi);
+  VecDestroy(&phi);
+  VecDestroy(&u);
+  return f;
+}
+
+std::string input_error(const std::string& options) {
+  try {
+    build(options, PETSC_COMM_WORLD);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scene, FourBubblesLevelSetIsTheExactDistance) {
+  const int n = 64;
+  const SceneFields f = build("-grid_cells 64", PETSC_COMM_WORLD);
+  ASSERT_EQ(f.regions, 5u);
+  // The same four circles, computed here by brute force: centres 0.5 +- 0.18, radius 0.15.
+  const double h = 1.0 / n, r = 0.15;
+  const double centres[4][2] = {{0.32, 0.32}, {0.68, 0.32}, {0.32, 0.68}, {0.68, 0.68}};
+  double worst = 0.0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double x = (i + 0.5) * h, y = (j + 0.5) * h;
+      int inside = 0;
+      double nearest = std::numeric_limits<double>::infinity();
+      for (int b = 0; b < 4; ++b) {
+        const double d = std::hypot(x - centres[b][0], y - centres[b][1]) - r;
+        if (d < 0) inside = b + 1;
+        nearest = std::min(nearest, d);
+      }
+      const double expected = inside ? nearest : -nearest;  // phi <= 0 in every region
+      ASSERT_EQ(f.chi[j * n + i], inside) << "cell " << i << "," << j;
+      worst = std::max(worst, std::fabs(f.phi[j * n + i] - expected));
+    }
+  EXPECT_LT(worst, 1e-14);
+}
+
+TEST(Scene, TankBoxAndBubbleDistances) {
+  // Liquid below y = 0.5 with a bubble in it and a liquid box (drop) above it.
+  const int n = 40;
+  const SceneFields f = build(
+      "-grid_cells 40 -scene primitives -scene_liquid_below 0.5 -scene_boxes 0.1,0.7,0.3,0.9 "
+      "-scene_spheres 0.5,0.25,0.1",
+      PETSC_COMM_WORLD);
+  ASSERT_EQ(f.regions, 4u);  // ambient, tank, box, bubble
+  const double h = 1.0 / n;
+  double worst = 0.0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double x = (i + 0.5) * h, y = (j + 0.5) * h;
+      const double bubble = std::hypot(x - 0.5, y - 0.25) - 0.1;
+      const double dx = std::max({0.1 - x, x - 0.3, 0.0}), dy = std::max({0.7 - y, y - 0.9, 0.0});
+      const double box_outside = std::hypot(dx, dy);
+      const bool in_box = x > 0.1 && x < 0.3 && y > 0.7 && y < 0.9;
+      int region = 0;
+      double expected = 0.0;
+      if (bubble < 0) {
+        region = 3;
+        expected = bubble;
+      } else if (in_box) {
+        region = 2;
+        expected = -std::min({x - 0.1, 0.3 - x, y - 0.7, 0.9 - y});
+      } else if (y < 0.5) {
+        region = 1;
+        expected = -std::min(0.5 - y, bubble);
+      } else {
+        expected = -std::min(y - 0.5, box_outside);
+      }
+      ASSERT_EQ(f.chi[j * n + i], region) << "cell " << i << "," << j;
+      worst = std::max(worst, std::fabs(f.phi[j * n + i] - expected));
+    }
+  EXPECT_LT(worst, 1e-14);
+}
+
+// The same scene built on all ranks and on rank 0 alone must agree exactly.
+void check_rank_independence(const std::string& options) {
+  const SceneFields parallel = build(options, PETSC_COMM_WORLD);
+  if (testing::rank() == 0) {
+    const SceneFields serial = build(options, PETSC_COMM_SELF);
+    EXPECT_EQ(parallel.chi, serial.chi) << options;
+    EXPECT_EQ(parallel.phi, serial.phi) << options;
+    EXPECT_EQ(parallel.velocity, serial.velocity) << options;
+  }
+}
+
+TEST(Scene, FieldsDoNotDependOnTheRankCount) {
+  check_rank_independence("-grid_cells 48");
+  check_rank_independence("-dim 3 -grid_cells 20");
+  check_rank_independence(
+      "-dim 3 -grid_cells 24 -scene random_pack -scene_bubbles 40 -scene_radius_min 0.04 "
+      "-scene_radius_max 0.08 -scene_liquid_below 0.8");
+}
+
+TEST(Scene, RandomPackIsReproducibleAndNonOverlapping) {
+  const std::array<double, 3> lo = {0, 0, 0}, hi = {1, 1, 1};
+  const double gap = 0.002;
+  const auto a = random_pack(3, 2000, 42, 0.01, 0.03, gap, lo, hi, Phase::gas);
+  const auto b = random_pack(3, 2000, 42, 0.01, 0.03, gap, lo, hi, Phase::gas);
+  const auto c = random_pack(3, 2000, 43, 0.01, 0.03, gap, lo, hi, Phase::gas);
+  ASSERT_EQ(a.size(), 2000u);
+  EXPECT_NE(a[0].centre, c[0].centre);
+  double least_gap = std::numeric_limits<double>::infinity();
+  for (size_t s = 0; s < a.size(); ++s) {
+    EXPECT_EQ(a[s].centre, b[s].centre);
+    EXPECT_EQ(a[s].radius, b[s].radius);
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_GE(a[s].centre[d] - a[s].radius, gap - 1e-15);
+      EXPECT_LE(a[s].centre[d] + a[s].radius, 1.0 - gap + 1e-15);
+    }
+    for (size_t t = s + 1; t < a.size(); ++t) {
+      const double d = std::sqrt(std::pow(a[s].centre[0] - a[t].centre[0], 2) +
+                                 std::pow(a[s].centre[1] - a[t].centre[1], 2) +
+                                 std::pow(a[s].centre[2] - a[t].centre[2], 2));
+      least_gap = std::min(least_gap, d - a[s].radius - a[t].radius);
+    }
+  }
+  EXPECT_GE(least_gap, gap);
+  EXPECT_THROW(random_pack(2, 1000, 1, 0.1, 0.1, 0.0, lo, hi, Phase::gas), InputError);
+}
+
+std::string write_file(const std::string& name, const std::string& text) {
+  const std::string path = "test_output/" + name + "_np" + std::to_string(testing::size());
+  if (testing::rank() == 0) {
+    mkdir("test_output", 0755);
+    std::ofstream(path) << text;
+  }
+  MPI_Barrier(PETSC_COMM_WORLD);
+  return path;
+}
+
+TEST(Scene, SphereFile) {
+  const std::string good = write_file("spheres.csv",
+                                      "x,y,r,phase,vx,vy\n# two bubbles\n0.3,0.3,0.1,gas,1,0\n"
+                                      "0.7, 0.7, 0.1 , liquid, 0, -1\n\n0.3,0.7,0.05\n");
+  const std::vector<Primitive> spheres = read_sphere_file(good, 2, Phase::gas);
+  ASSERT_EQ(spheres.size(), 3u);
+  EXPECT_EQ(spheres[1].phase, Phase::liquid);
+  EXPECT_DOUBLE_EQ(spheres[1].velocity[1], -1.0);
+  EXPECT_DOUBLE_EQ(spheres[2].radius, 0.05);
+  const SceneFields f =
+      build("-grid_cells 32 -scene primitives -scene_sphere_file " + good, PETSC_COMM_WORLD);
+  EXPECT_EQ(f.regions, 4u);
+
+  const std::string bad_number = write_file("bad_number.csv", "0.3,0.3,0.1\n0.5,abc,0.1\n");
+  const std::string bad_count = write_file("bad_count.csv", "0.3,0.3\n");
+  const std::string bad_phase = write_file("bad_phase.csv", "0.3,0.3,0.1,plasma\n");
+  auto message = [&](const std::string& path) {
+    try {
+      read_sphere_file(path, 2, Phase::gas);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message(bad_number).find(bad_number + ":2"), std::string::npos) << message(bad_number);
+  EXPECT_NE(message(bad_number).find("abc"), std::string::npos);
+  EXPECT_NE(message(bad_count).find(":1"), std::string::npos);
+  EXPECT_NE(message(bad_phase).find("plasma"), std::string::npos);
+  EXPECT_NE(message("no/such/file.csv").find("no/such/file.csv"), std::string::npos);
+}
+
+TEST(Scene, ScenesThatCannotBeBuilt) {
+  EXPECT_NE(input_error("-scene primitives -scene_spheres 0.9,0.5,0.2").find("outside the domain"),
+            std::string::npos);
+  EXPECT_NE(input_error("-scene primitives -scene_boxes 0.5,0.5,1.5,0.9").find("outside"),
+            std::string::npos);
+  EXPECT_NE(input_error("-scene primitives -scene_spheres 0.4,0.5,0.1,0.5,0.5,0.1").find("overlap"),
+            std::string::npos);
+  EXPECT_NE(input_error("-scene primitives -scene_liquid_below 1.5").find("-scene_liquid_below"),
+            std::string::npos);
+  EXPECT_EQ(input_error("-scene primitives -scene_spheres 0.3,0.5,0.1,0.7,0.5,0.1"), "");
+}
+
+TEST(Scene, RegionSmallerThanACellIsRejected) {
+  // A sphere of radius h/10 centred on a grid node contains no cell centre.
+  const Parameters p = testing::parameters_from(
+      "-grid_cells 16 -scene primitives -scene_spheres 0.5,0.5,0.00625 -output_dir " +
+      testing::scratch_directory("tiny_region"));
+  Simulation simulation(PETSC_COMM_WORLD, p);
+  try {
+    simulation.initialize();
+    FAIL() << "a region without cells was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("covers no cell"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace mlsls
