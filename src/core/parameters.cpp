@@ -146,6 +146,8 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
                               nullptr, s.liquid_below, &s.liquid_below, nullptr));
   PetscCall(read_real_list(PetscOptionsObject, "-scene_boxes", "Boxes lo_x,lo_y[,lo_z],hi_x,hi_y[,hi_z],... (m)", s.boxes));
   PetscCall(read_phase(PetscOptionsObject, "-scene_box_phase", "Phase of the boxes", s.box_phase));
+  PetscCall(read_real_list(PetscOptionsObject, "-scene_box_velocities",
+                           "Initial box velocities vx,vy[,vz],... (m/s)", s.box_velocities));
   PetscCall(read_real_list(PetscOptionsObject, "-scene_spheres", "Spheres x,y[,z],r,... (m)", s.spheres));
   PetscCall(read_phase(PetscOptionsObject, "-scene_sphere_phase", "Phase of the spheres", s.sphere_phase));
   PetscCall(read_real_list(PetscOptionsObject, "-scene_sphere_velocities", "Initial sphere velocities vx,vy[,vz],... (m/s)",
@@ -242,6 +244,9 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   require(s.boxes.size() % (2 * p.dim) == 0,
           "-scene_boxes: need 2*dim = " + std::to_string(2 * p.dim) + " values per box, got " +
               std::to_string(s.boxes.size()) + " (" + describe(s.boxes) + ")");
+  require(s.box_velocities.empty() || s.box_velocities.size() == s.boxes.size() / 2,
+          "-scene_box_velocities: need dim values for each of the " +
+              std::to_string(s.boxes.size() / (2 * p.dim)) + " boxes");
   require(s.spheres.size() % (p.dim + 1) == 0,
           "-scene_spheres: need dim+1 = " + std::to_string(p.dim + 1) +
               " values per sphere, got " + std::to_string(s.spheres.size()));

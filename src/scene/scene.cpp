@@ -107,6 +107,7 @@ Scene make_scene(const Parameters& p) {
     for (int d = 0; d < dim; ++d) {
       box.lower[d] = o.boxes[2 * dim * b + d];
       box.upper[d] = o.boxes[2 * dim * b + dim + d];
+      if (!o.box_velocities.empty()) box.velocity[d] = o.box_velocities[dim * b + d];
     }
     box.label = "box " + std::to_string(b + 1) + " of -scene_boxes";
     scene.primitives.push_back(box);

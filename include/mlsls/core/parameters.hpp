@@ -25,6 +25,7 @@ struct SceneParameters {
   double liquid_below = -1.0;              // m; a liquid tank below this height (last axis); <0: none
   std::vector<double> boxes;               // lo..., hi... per box (2*dim values each), m
   Phase box_phase = Phase::liquid;
+  std::vector<double> box_velocities;      // initial velocity per box (dim values), m/s
   std::vector<double> spheres;             // centre..., radius per sphere (dim+1 values), m
   Phase sphere_phase = Phase::gas;
   std::vector<double> sphere_velocities;   // initial velocity per sphere (dim values), m/s
