@@ -3,6 +3,8 @@
 // live on the same rank.
 #include "mlsls/grid/grid.hpp"
 
+#include <algorithm>
+#include <string>
 #include <vector>
 
 #include "mlsls/core/error.hpp"
@@ -19,15 +21,47 @@ Grid::Grid(MPI_Comm comm, const Parameters& p)
       ghost_width_(p.ghost_width) {
   const DMBoundaryType ghosted = DM_BOUNDARY_GHOSTED;  // walls: ghosts filled by BCs
   const PetscInt w = ghost_width_;
-  if (dim_ == 2) {
-    MLSLS_CALL(DMDACreate2d(comm, ghosted, ghosted, DMDA_STENCIL_BOX, cells_[0], cells_[1],
-                            PETSC_DECIDE, PETSC_DECIDE, 1, w, nullptr, nullptr, &cell_dm_));
-  } else {
-    MLSLS_CALL(DMDACreate3d(comm, ghosted, ghosted, ghosted, DMDA_STENCIL_BOX, cells_[0],
-                            cells_[1], cells_[2], PETSC_DECIDE, PETSC_DECIDE, PETSC_DECIDE, 1, w,
-                            nullptr, nullptr, nullptr, &cell_dm_));
+  // PETSc picks the decomposition; a first DMDA with one ghost layer tells us which, so a
+  // grid too small for the rank count is an input error rather than a PETSc failure.
+  auto create_cells = [&](PetscInt width, const PetscInt* lx, const PetscInt* ly,
+                          const PetscInt* lz, PetscInt m, PetscInt n, PetscInt q, DM* dm) {
+    if (dim_ == 2) {
+      MLSLS_CALL(DMDACreate2d(comm, ghosted, ghosted, DMDA_STENCIL_BOX, cells_[0], cells_[1], m,
+                              n, 1, width, lx, ly, dm));
+    } else {
+      MLSLS_CALL(DMDACreate3d(comm, ghosted, ghosted, ghosted, DMDA_STENCIL_BOX, cells_[0],
+                              cells_[1], cells_[2], m, n, q, 1, width, lx, ly, lz, dm));
+    }
+  };
+  DM probe = nullptr;
+  create_cells(1, nullptr, nullptr, nullptr, PETSC_DECIDE, PETSC_DECIDE, PETSC_DECIDE, &probe);
+  MLSLS_CALL(DMSetFromOptions(probe));
+  MLSLS_CALL(DMSetUp(probe));
+  PetscInt probe_ranks[3] = {1, 1, 1};
+  MLSLS_CALL(DMDAGetInfo(probe, nullptr, nullptr, nullptr, nullptr, &probe_ranks[0],
+                         &probe_ranks[1], &probe_ranks[2], nullptr, nullptr, nullptr, nullptr,
+                         nullptr, nullptr));
+  const PetscInt* probe_ranges[3] = {nullptr, nullptr, nullptr};
+  MLSLS_CALL(DMDAGetOwnershipRanges(probe, &probe_ranges[0], &probe_ranges[1], &probe_ranges[2]));
+  std::vector<PetscInt> cell_ranges[3];
+  for (int d = 0; d < dim_; ++d) {
+    cell_ranges[d].assign(probe_ranges[d], probe_ranges[d] + probe_ranks[d]);
+    const PetscInt narrowest = *std::min_element(cell_ranges[d].begin(), cell_ranges[d].end());
+    if (narrowest < w) {
+      int size = 1;
+      MPI_Comm_size(comm, &size);
+      DMDestroy(&probe);
+      throw InputError("-grid_cells: " + std::to_string(cells_[d]) + " cells in direction " +
+                       std::to_string(d) + " split over " + std::to_string(probe_ranks[d]) +
+                       " of " + std::to_string(size) + " ranks leaves " +
+                       std::to_string(narrowest) + " per rank, fewer than the " +
+                       std::to_string(w) + " ghost layers; use more cells or fewer ranks");
+    }
   }
-  MLSLS_CALL(DMSetFromOptions(cell_dm_));
+  MLSLS_CALL(DMDestroy(&probe));
+  create_cells(w, cell_ranges[0].data(), cell_ranges[1].data(),
+               dim_ == 3 ? cell_ranges[2].data() : nullptr, probe_ranks[0], probe_ranks[1],
+               probe_ranks[2], &cell_dm_);
   MLSLS_CALL(DMSetUp(cell_dm_));
 
   PetscInt ranks[3] = {1, 1, 1};

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "mlsls/core/error.hpp"
 #include "mlsls/grid/face_interpolation.hpp"
 #include "mlsls/grid/grid.hpp"
 #include "support/test_support.hpp"
@@ -74,6 +75,23 @@ void check_linear_interpolation(const char* options) {
   VecRestoreArray(local, &u);
   VecDestroy(&local);
   EXPECT_LT(worst, 1e-13) << options;
+}
+
+TEST(Grid, TooFewCellsPerRankIsAnInputError) {
+  // 4 x 4 cells: on 2 or more ranks some direction keeps 2 cells per rank, fewer than the 3
+  // ghost layers; on one rank the grid is fine.
+  const Parameters p = testing::parameters_from("-dim 2 -grid_cells 4");
+  if (testing::size() == 1) {
+    EXPECT_NO_THROW(Grid(PETSC_COMM_WORLD, p));
+  } else {
+    try {
+      Grid grid(PETSC_COMM_WORLD, p);
+      FAIL() << "a grid narrower than its ghost layers was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("fewer than the 3 ghost layers"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(Grid, FaceInterpolationIsExactForLinearFields2D) {
