@@ -51,7 +51,7 @@ set(MLSLS_WARNINGS -Wall -Wextra -Werror)
 # --- Library ---------------------------------------------------------------------------------
 # One library, modules in dependency order (DESIGN.md section 6).
 file(GLOB MLSLS_SOURCES CONFIGURE_DEPENDS
-  src/core/*.cpp src/grid/*.cpp src/mls/*.cpp src/flow/*.cpp src/scene/*.cpp src/io/*.cpp src/app/*.cpp)
+  src/core/*.cpp src/grid/*.cpp src/particles/*.cpp src/mls/*.cpp src/levelset/*.cpp src/flow/*.cpp src/scene/*.cpp src/io/*.cpp src/app/*.cpp)
 add_library(mlsls_lib STATIC ${MLSLS_SOURCES})
 target_include_directories(mlsls_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(mlsls_lib PUBLIC PkgConfig::PETSC PkgConfig::HDF5 MPI::MPI_CXX Eigen3::Eigen)

@@ -35,9 +35,9 @@ foreach(n 1 2)
   set_tests_properties(test_inputs.np${n} PROPERTIES WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endforeach()
 mlsls_add_mpi_test(test_io SOURCES io/test_output.cpp io/test_checkpoint.cpp)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mls/test_mls.cpp)
-  mlsls_add_mpi_test(test_mls SOURCES mls/test_mls.cpp RANKS 1)
-endif()
+mlsls_add_mpi_test(test_mls SOURCES mls/test_mls.cpp RANKS 1)
+mlsls_add_mpi_test(test_redistance SOURCES levelset/test_redistance.cpp)
+mlsls_add_mpi_test(test_surfaces SOURCES levelset/test_surfaces.cpp)
 
 # The program as a user runs it: bad input must fail with a message naming the cause.
 add_subdirectory(cli)

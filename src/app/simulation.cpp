@@ -9,6 +9,7 @@
 #include "mlsls/core/log_stage.hpp"
 #include "mlsls/flow/prescribed_velocity.hpp"
 #include "mlsls/io/checkpoint.hpp"
+#include "mlsls/levelset/redistance.hpp"
 #include "mlsls/scene/scene.hpp"
 
 namespace mlsls {
@@ -18,6 +19,9 @@ Simulation::Simulation(MPI_Comm comm, const Parameters& parameters)
   stage_setup_ = log_stage("setup");
   stage_prescribed_velocity_ = log_stage("prescribed_velocity");
   stage_write_output_ = log_stage("write_output");
+  stage_advect_particles_ = log_stage("advect_particles");
+  stage_particles_to_grid_ = log_stage("particles_to_grid");
+  stage_grid_to_particles_ = log_stage("grid_to_particles");
   grid_ = std::make_unique<Grid>(comm, parameters_);
   auto create = [&](DM dm, const char* name, Vec* v) {
     MLSLS_CALL(DMCreateGlobalVector(dm, v));
@@ -32,6 +36,15 @@ Simulation::Simulation(MPI_Comm comm, const Parameters& parameters)
   create(grid_->cell_vector_dm(), "velocity", &cell_velocity_);
   field_writer_ = std::make_unique<FieldWriter>(*grid_, parameters_.output_dir);
   region_csv_ = std::make_unique<RegionCsv>(comm, parameters_.output_dir);
+  exchange_ = std::make_unique<ParticleExchange>(*grid_);
+  PetscBool monitor = PETSC_FALSE;
+  MLSLS_CALL(PetscOptionsGetBool(nullptr, nullptr, "-tracking_monitor", &monitor, nullptr));
+  monitor_tracking_ = monitor == PETSC_TRUE;
+  if (parameters_.tracking.enabled) {
+    level_sets_ = std::make_unique<RegionalLevelSets>(*grid_);
+    particle_writer_ = std::make_unique<ParticleWriter>(comm, parameters_.output_dir);
+    surface_writer_ = std::make_unique<SurfaceWriter>(comm, parameters_.output_dir);
+  }
 }
 
 Simulation::~Simulation() {
@@ -49,9 +62,15 @@ void Simulation::initialize() {
   if (restart) {
     CheckpointState state;
     state.grid_fields = {chi_, phi_, face_velocity_, pressure_};
+    if (level_sets_) {
+      state.grid_fields.push_back(level_sets_->global());
+      state.particles = &particles_;
+      state.exchange = exchange_.get();
+    }
     state.regions = &regions_;
     state.field_outputs = &field_writer_->history();
     read_checkpoint(*grid_, parameters_.restart_file, state);
+    if (level_sets_) level_sets_->update_ghosts();
     step_ = state.step;
     time_ = state.time;
     dt_ = state.dt;
@@ -63,12 +82,19 @@ void Simulation::initialize() {
   } else {
     const Scene scene = make_scene(parameters_);
     build_scene(scene, parameters_, *grid_, regions_, chi_, phi_, face_velocity_);
+    if (level_sets_) {
+      // Regional level sets from the primitives, then n_seed particles per interface cell.
+      initial_regional_level_sets(scene, *grid_, parameters_.tracking.band * grid_->h(),
+                                  *level_sets_);
+      seed_particles(*grid_, parameters_.tracking, level_sets_->view(), 0, particles_);
+      exchange_->migrate(particles_);
+    }
   }
   make_output_directory(comm_, parameters_.output_dir);
   update_derived_fields();
   if (!restart) {
     for (Region& r : regions_.rows()) {
-      if (r.volume <= 0.0)
+      if (r.cells == 0)
         throw InputError("scene: region " + std::to_string(r.id) + " (" + r.origin +
                          ") covers no cell centre; make it larger than the cell size " +
                          std::to_string(grid_->h()) + " m or refine -grid_cells");
@@ -98,12 +124,48 @@ void Simulation::apply_prescribed_velocity(double t) {
 
 void Simulation::step() {
   // Velocity u_G for this step: the analytic field at t^{n+1/2} (midpoint rule) when one is
-  // prescribed. Tracking (4.2.1-4.2.4) and the flow solver (5.1) slot in here as they land.
+  // prescribed. The flow solver (5.1) slots in here when it lands.
   dt_ = compute_time_step();
   apply_prescribed_velocity(time_ + 0.5 * dt_);
   check_finite("prescribed_velocity");
+  if (level_sets_) track_interfaces();
   time_ += dt_;
   ++step_;
+}
+
+void Simulation::track_interfaces() {
+  const TrackingParameters& t = parameters_.tracking;
+  // 4.2.1: particles move with u_G, then go to the ranks owning their new cells.
+  MLSLS_CALL(PetscLogStagePush(stage_advect_particles_));
+  advect_particles(*grid_, face_velocity_, dt_, particles_);
+  exchange_->migrate(particles_);
+  MLSLS_CALL(PetscLogStagePop());
+  // 4.2.2: regional level sets from MLS fits (halo copies for fits near rank borders).
+  MLSLS_CALL(PetscLogStagePush(stage_particles_to_grid_));
+  exchange_->exchange_halo(particles_, tracking_halo_width(*grid_, t));
+  tracking_stats_ = particles_to_grid(*grid_, t, particles_, static_cast<int>(regions_.size()),
+                                      *level_sets_, chi_, phi_);
+  // phi_G in the region interiors: fast sweeping from the band (redistance.hpp).
+  redistance_interior(*grid_, phi_, t.band * grid_->h());
+  check_finite("particles_to_grid");
+  MLSLS_CALL(PetscLogStagePop());
+  // 4.2.3: particles back onto the grid's interface, reseeded.
+  MLSLS_CALL(PetscLogStagePush(stage_grid_to_particles_));
+  const TrackingStats correction =
+      grid_to_particles(*grid_, t, level_sets_->view(), step_ + 1, *exchange_, particles_);
+  tracking_stats_.particles = correction.particles;
+  tracking_stats_.reseeded_cells = correction.reseeded_cells;
+  tracking_stats_.removed = correction.removed;
+  tracking_stats_.lost = correction.lost;
+  MLSLS_CALL(PetscLogStagePop());
+  if (monitor_tracking_) {
+    const TrackingStats& s = tracking_stats_;
+    PetscPrintf(comm_,
+                "  tracking: band %lld  overlap %lld  vacuum %lld  fallback %lld  reseeded %lld  "
+                "removed %lld  lost %lld\n",
+                s.band_cells, s.overlap_cells, s.vacuum_cells, s.fallback_fits, s.reseeded_cells,
+                s.removed, s.lost);
+  }
 }
 
 void Simulation::check_finite(const char* stage) const {
@@ -142,10 +204,11 @@ void Simulation::run() {
     double max_speed = 0.0;
     MLSLS_CALL(VecNorm(face_velocity_, NORM_INFINITY, &max_speed));
     PetscPrintf(comm_,
-                "step %6d  t %.6e s  dt %.3e s  CFL %.3f  regions %zu  particles %d  "
+                "step %6d  t %.6e s  dt %.3e s  CFL %.3f  regions %zu  particles %lld  "
                 "solver_its %d  wall %.3e s/step  left %.1f s\n",
                 static_cast<int>(step_), time_, dt_, max_speed * dt_ / grid_->h(),
-                regions_.size(), 0, 0, wall, per_step * std::max(0.0, steps_left));
+                regions_.size(), tracking_stats_.particles, 0, wall,
+                per_step * std::max(0.0, steps_left));
     const bool last = !(time_ < p.end_time - end_tolerance && step_ < p.max_steps);
     if ((p.output_every > 0 && step_ % p.output_every == 0) || last) write_output();
     if ((p.checkpoint_every > 0 && step_ % p.checkpoint_every == 0) || last)

@@ -7,6 +7,7 @@
 #include "mlsls/app/simulation.hpp"
 #include "mlsls/core/error.hpp"
 #include "mlsls/io/checkpoint.hpp"
+#include "mlsls/io/surfaces.hpp"
 
 namespace mlsls {
 
@@ -56,7 +57,12 @@ void Simulation::update_derived_fields() {
   MLSLS_CALL(VecRestoreArray(cell_velocity_, &cell));
   MLSLS_CALL(VecRestoreArrayRead(local, &u));
   MLSLS_CALL(DMRestoreLocalVector(g.face_dm(), &local));
-  regions_.update_statistics(g, chi_, cell_velocity_);
+  if (level_sets_) {
+    const SlotView view = level_sets_->view();
+    regions_.update_statistics(g, chi_, cell_velocity_, &view);
+  } else {
+    regions_.update_statistics(g, chi_, cell_velocity_);
+  }
 }
 
 void Simulation::write_output() {
@@ -65,6 +71,22 @@ void Simulation::write_output() {
   update_derived_fields();
   field_writer_->write(step_, time_, {chi_, phi_, pressure_, density_}, {cell_velocity_});
   region_csv_->append(step_, time_, regions_);
+  if (particle_writer_) {
+    ParticleArrays arrays;
+    for (size_t p = 0; p < particles_.owned; ++p) {
+      for (int d = 0; d < 3; ++d) {
+        arrays.position.push_back(particles_.position[d][p]);
+        arrays.normal.push_back(particles_.normal[d][p]);
+      }
+      arrays.region.push_back(particles_.region[p]);
+    }
+    particle_writer_->write(step_, time_, arrays);
+    std::vector<int> phases;
+    for (const Region& r : regions_.rows()) phases.push_back(static_cast<int>(r.phase));
+    const SurfaceMesh mesh =
+        extract_region_surfaces(*grid_, level_sets_->dm(), level_sets_->local(), phases);
+    surface_writer_->write(step_, time_, mesh);
+  }
   last_output_step_ = step_;
   MLSLS_CALL(PetscLogStagePop());
 }
@@ -79,6 +101,10 @@ void Simulation::write_checkpoint_now() {
   state.grid_fields = {chi_, phi_, face_velocity_, pressure_};
   state.regions = &regions_;
   state.field_outputs = &field_writer_->history();
+  if (level_sets_) {
+    state.grid_fields.push_back(level_sets_->global());
+    state.particles = &particles_;
+  }
   write_checkpoint(*grid_, parameters_.output_dir, state);
   last_checkpoint_step_ = step_;
   MLSLS_CALL(PetscLogStagePop());

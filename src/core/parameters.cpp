@@ -173,6 +173,24 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
   PetscCall(PetscOptionsReal("-scene_approach_speed",
                               "four_bubbles: initial speed toward the centre (m/s)", nullptr,
                               s.approach_speed, &s.approach_speed, nullptr));
+  // Interface tracking.
+  {
+    TrackingParameters& t = p.tracking;
+    PetscBool enabled = t.enabled ? PETSC_TRUE : PETSC_FALSE;
+    PetscCall(PetscOptionsBool("-tracking", "Track interfaces with MLSLS particles (paper 4.2)",
+                               nullptr, enabled, &enabled, nullptr));
+    t.enabled = enabled == PETSC_TRUE;
+    PetscCall(PetscOptionsInt("-tracking_seed_per_cell",
+                              "Particles seeded per interface cell n_seed (0: 8 in 2D, 16 in 3D)",
+                              nullptr, t.seed_per_cell, &t.seed_per_cell, nullptr));
+    PetscCall(PetscOptionsReal("-tracking_band", "Narrow band r_N (cells)", nullptr, t.band,
+                               &t.band, nullptr));
+    PetscCall(PetscOptionsReal("-tracking_mls_radius", "MLS kernel radius r_mls (cells)", nullptr,
+                               t.mls_radius, &t.mls_radius, nullptr));
+    PetscCall(PetscOptionsReal("-tracking_remove_radius",
+                               "Particle removal distance r_RM (cells; 0: from n_seed)", nullptr,
+                               t.remove_radius, &t.remove_radius, nullptr));
+  }
   // Output and restart.
   {
     char path[PETSC_MAX_PATH_LEN] = "";
@@ -259,6 +277,20 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
           "-scene_radius_min/-scene_radius_max: need 0 < min <= max");
   require(s.gap >= 0, "-scene_gap: must be >= 0");
 
+  {
+    TrackingParameters& t = p.tracking;
+    require(t.seed_per_cell >= 0 && t.seed_per_cell <= 16,
+            "-tracking_seed_per_cell: must be 0..16, got " + std::to_string(t.seed_per_cell));
+    if (t.seed_per_cell == 0) t.seed_per_cell = p.dim == 2 ? 8 : 16;
+    require(t.band >= 2 && t.band <= p.ghost_width + 3,
+            "-tracking_band: must be 2..ghost width + 3 cells, got " + std::to_string(t.band));
+    require(t.mls_radius >= 1 && t.mls_radius <= 4,
+            "-tracking_mls_radius: must be 1..4 cells, got " + std::to_string(t.mls_radius));
+    require(t.remove_radius >= 0 && t.remove_radius < 1,
+            "-tracking_remove_radius: must be in [0, 1) cells");
+    if (t.remove_radius == 0)
+      t.remove_radius = p.dim == 2 ? 0.5 / t.seed_per_cell : 0.5 / std::sqrt(t.seed_per_cell);
+  }
   if (output_dir_option.empty()) {
     p.output_dir = std::string("output/") + kSceneNames[static_cast<int>(s.preset)] + "_" +
                    std::to_string(p.dim) + "d";

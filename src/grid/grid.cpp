@@ -64,34 +64,12 @@ Grid::Grid(MPI_Comm comm, const Parameters& p)
                probe_ranks[2], &cell_dm_);
   MLSLS_CALL(DMSetUp(cell_dm_));
 
-  PetscInt ranks[3] = {1, 1, 1};
-  MLSLS_CALL(DMDAGetInfo(cell_dm_, nullptr, nullptr, nullptr, nullptr, &ranks[0], &ranks[1],
-                         &ranks[2], nullptr, nullptr, nullptr, nullptr, nullptr, nullptr));
-  const PetscInt* ranges[3] = {nullptr, nullptr, nullptr};
-  MLSLS_CALL(DMDAGetOwnershipRanges(cell_dm_, &ranges[0], &ranges[1], &ranges[2]));
-  std::vector<PetscInt> face_ranges[3];
-  for (int d = 0; d < dim_; ++d) {
-    face_ranges[d].assign(ranges[d], ranges[d] + ranks[d]);
-    face_ranges[d].back() += 1;
+  for (int d = 0; d < 3; ++d) {
+    ranks_[d] = probe_ranks[d];
+    cell_ranges_[d] = d < dim_ ? cell_ranges[d] : std::vector<PetscInt>{1};
   }
-
-  auto create_like = [&](PetscInt dof, bool faces, DM* dm) {
-    const PetscInt extra = faces ? 1 : 0;
-    const PetscInt* lx = faces ? face_ranges[0].data() : ranges[0];
-    const PetscInt* ly = faces ? face_ranges[1].data() : ranges[1];
-    if (dim_ == 2) {
-      MLSLS_CALL(DMDACreate2d(comm, ghosted, ghosted, DMDA_STENCIL_BOX, cells_[0] + extra,
-                              cells_[1] + extra, ranks[0], ranks[1], dof, w, lx, ly, dm));
-    } else {
-      const PetscInt* lz = faces ? face_ranges[2].data() : ranges[2];
-      MLSLS_CALL(DMDACreate3d(comm, ghosted, ghosted, ghosted, DMDA_STENCIL_BOX,
-                              cells_[0] + extra, cells_[1] + extra, cells_[2] + extra, ranks[0],
-                              ranks[1], ranks[2], dof, w, lx, ly, lz, dm));
-    }
-    MLSLS_CALL(DMSetUp(*dm));
-  };
-  create_like(dim_, true, &face_dm_);
-  create_like(3, false, &cell_vector_dm_);
+  face_dm_ = create_aligned_dm(dim_, true);
+  cell_vector_dm_ = create_aligned_dm(3, false);
 
   const char* axis_names[3] = {"x", "y", "z"};
   for (int d = 0; d < dim_; ++d) {
@@ -106,6 +84,30 @@ Grid::Grid(MPI_Comm comm, const Parameters& p)
   MLSLS_CALL(DMDAGetCorners(cell_dm_, &xs, &ys, &zs, &xm, &ym, &zm));
   owned_.begin = {xs, ys, dim_ == 3 ? zs : 0};
   owned_.end = {xs + xm, ys + ym, dim_ == 3 ? zs + zm : 1};
+}
+
+DM Grid::create_aligned_dm(PetscInt dof, bool faces) const {
+  // Faces: one more point per direction, owned by the last rank in that direction.
+  std::vector<PetscInt> ranges[3];
+  for (int d = 0; d < dim_; ++d) {
+    ranges[d] = cell_ranges_[d];
+    if (faces) ranges[d].back() += 1;
+  }
+  const PetscInt extra = faces ? 1 : 0;
+  const DMBoundaryType ghosted = DM_BOUNDARY_GHOSTED;
+  DM dm = nullptr;
+  if (dim_ == 2) {
+    MLSLS_CALL(DMDACreate2d(comm_, ghosted, ghosted, DMDA_STENCIL_BOX, cells_[0] + extra,
+                            cells_[1] + extra, ranks_[0], ranks_[1], dof, ghost_width_,
+                            ranges[0].data(), ranges[1].data(), &dm));
+  } else {
+    MLSLS_CALL(DMDACreate3d(comm_, ghosted, ghosted, ghosted, DMDA_STENCIL_BOX,
+                            cells_[0] + extra, cells_[1] + extra, cells_[2] + extra, ranks_[0],
+                            ranks_[1], ranks_[2], dof, ghost_width_, ranges[0].data(),
+                            ranges[1].data(), ranges[2].data(), &dm));
+  }
+  MLSLS_CALL(DMSetUp(dm));
+  return dm;
 }
 
 Grid::~Grid() {

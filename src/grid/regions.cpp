@@ -6,10 +6,22 @@
 
 namespace mlsls {
 
-void RegionTable::update_statistics(const Grid& grid, Vec chi, Vec cell_velocity) {
+namespace {
+
+// Smoothed Heaviside of half-width eps: 0 below -eps, 1 above eps.
+double heaviside(double x, double eps) {
+  if (x <= -eps) return 0.0;
+  if (x >= eps) return 1.0;
+  return 0.5 * (1.0 + x / eps + std::sin(M_PI * x / eps) / M_PI);
+}
+
+}  // namespace
+
+void RegionTable::update_statistics(const Grid& grid, Vec chi, Vec cell_velocity,
+                                    const SlotView* slots) {
   const size_t n = rows_.size();
   // Per region: count, sum of centres (3), sum of velocities (3).
-  std::vector<double> sums(7 * n, 0.0);
+  std::vector<double> sums(8 * n, 0.0);
   const PetscScalar* chi_array = nullptr;
   const PetscScalar* u_array = nullptr;
   MLSLS_CALL(VecGetArrayRead(chi, &chi_array));
@@ -20,22 +32,39 @@ void RegionTable::update_statistics(const Grid& grid, Vec chi, Vec cell_velocity
     for (PetscInt j = r.begin[1]; j < r.end[1]; ++j)
       for (PetscInt i = r.begin[0]; i < r.end[0]; ++i, ++local) {
         const long region = std::lround(PetscRealPart(chi_array[local]));
-        if (region < 0 || region >= static_cast<long>(n)) continue;
         const std::array<double, 3> x = grid.cell_centre(i, j, k);
-        double* s = &sums[7 * region];
-        s[0] += 1.0;
-        for (int d = 0; d < 3; ++d) {
-          s[1 + d] += x[d];
-          s[4 + d] += PetscRealPart(u_array[3 * local + d]);
+        auto add = [&](long r, double weight) {
+          if (r < 0 || r >= static_cast<long>(n) || weight == 0.0) return;
+          double* s = &sums[8 * r];
+          s[0] += weight;
+          for (int d = 0; d < 3; ++d) {
+            s[1 + d] += weight * x[d];
+            s[4 + d] += weight * PetscRealPart(u_array[3 * local + d]);
+          }
+        };
+        const double* cell =
+            slots ? slots->cell(static_cast<int>(i), static_cast<int>(j), static_cast<int>(k))
+                  : nullptr;
+        bool own_slot = false;
+        if (cell) {
+          for (int s = 0; s < kMaxSlots; ++s) {
+            if (cell[2 * s] == kNoRegion) continue;
+            const long r = std::lround(cell[2 * s]);
+            own_slot = own_slot || r == region;
+            add(r, heaviside(-cell[2 * s + 1], 1.5 * grid.h()));
+          }
         }
+        if (!own_slot) add(region, 1.0);
+        if (region >= 0 && region < static_cast<long>(n)) sums[8 * region + 7] += 1.0;
       }
   MLSLS_CALL(VecRestoreArrayRead(cell_velocity, &u_array));
   MLSLS_CALL(VecRestoreArrayRead(chi, &chi_array));
   MPI_Allreduce(MPI_IN_PLACE, sums.data(), static_cast<int>(sums.size()), MPI_DOUBLE, MPI_SUM,
                 grid.comm());
   for (size_t region = 0; region < n; ++region) {
-    const double* s = &sums[7 * region];
+    const double* s = &sums[8 * region];
     Region& row = rows_[region];
+    row.cells = std::llround(s[7]);
     row.volume = s[0] * grid.cell_volume();
     for (int d = 0; d < 3; ++d) {
       row.centroid[d] = s[0] > 0 ? s[1 + d] / s[0] : 0.0;

@@ -57,6 +57,40 @@ std::vector<double> read_array(MPI_Comm comm, PetscViewer viewer, const char* na
   return values;
 }
 
+// Owned particles as rows of (x, y, z, nx, ny, nz, region, id), ids exact below 2^53.
+void write_particles(MPI_Comm comm, PetscViewer viewer, const Particles& particles) {
+  hid_t file = -1;
+  MLSLS_CALL(PetscViewerHDF5GetFileId(viewer, &file));
+  std::vector<double> rows;
+  rows.reserve(8 * particles.owned);
+  for (size_t p = 0; p < particles.owned; ++p) {
+    for (int d = 0; d < 3; ++d) rows.push_back(particles.position[d][p]);
+    for (int d = 0; d < 3; ++d) rows.push_back(particles.normal[d][p]);
+    rows.push_back(particles.region[p]);
+    rows.push_back(static_cast<double>(particles.id[p]));
+  }
+  if (!write_rows(file, comm, "particles", H5T_NATIVE_DOUBLE, rows.data(),
+                  static_cast<long long>(particles.owned), 8))
+    throw RunError("checkpoint: writing particles failed");
+}
+
+// Every rank reads all rows and keeps those in its cells.
+void read_particles(MPI_Comm comm, PetscViewer viewer, const ParticleExchange& exchange, Particles& particles) {
+  hid_t file = -1;
+  MLSLS_CALL(PetscViewerHDF5GetFileId(viewer, &file));
+  size_t count = 0;
+  const std::vector<double> rows = read_all_rows(file, "particles", H5T_NATIVE_DOUBLE, count);
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  particles.clear();
+  for (size_t p = 0; p < count; ++p) {
+    const double* f = &rows[8 * p];
+    if (exchange.owner_of(f) != rank) continue;
+    particles.push_back(f, f + 3, static_cast<int>(f[6]), static_cast<std::int64_t>(f[7]));
+  }
+  particles.owned = particles.size();
+}
+
 }  // namespace
 
 std::string checkpoint_file_name(PetscInt step) {
@@ -88,6 +122,7 @@ void write_checkpoint(const Grid& grid, const std::string& dir, const Checkpoint
     outputs.push_back(r.time);
   }
   write_array(grid.comm(), viewer, "field_outputs", outputs);
+  if (state.particles) write_particles(grid.comm(), viewer, *state.particles);
   MLSLS_CALL(PetscViewerDestroy(&viewer));
   commit_file(grid.comm(), temporary, path);
 }
@@ -126,6 +161,7 @@ void read_checkpoint(const Grid& grid, const std::string& path, CheckpointState&
   state.field_outputs->clear();
   for (size_t i = 0; i + 1 < outputs.size(); i += 2)
     state.field_outputs->push_back({static_cast<PetscInt>(outputs[i]), outputs[i + 1], 0});
+  if (state.particles) read_particles(grid.comm(), viewer, *state.exchange, *state.particles);
   MLSLS_CALL(PetscViewerDestroy(&viewer));
 }
 

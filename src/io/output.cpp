@@ -161,6 +161,57 @@ void FieldWriter::write_xdmf(const std::vector<std::string>& scalar_names,
 
 // --- Particles -------------------------------------------------------------------------------
 
+bool write_rows(hid_t file, MPI_Comm comm, const char* name, hid_t type, const void* data,
+                long long local_rows, unsigned columns) {
+  long long offset = 0, total = 0;
+  MPI_Exscan(&local_rows, &offset, 1, MPI_LONG_LONG, MPI_SUM, comm);
+  if (rank_of(comm) == 0) offset = 0;
+  MPI_Allreduce(&local_rows, &total, 1, MPI_LONG_LONG, MPI_SUM, comm);
+  const int rank = columns > 1 ? 2 : 1;
+  const hsize_t file_dims[2] = {static_cast<hsize_t>(total), columns};
+  const hid_t file_space = H5Screate_simple(rank, file_dims, nullptr);
+  const hid_t dataset =
+      H5Dcreate2(file, name, type, file_space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hsize_t start[2] = {static_cast<hsize_t>(offset), 0};
+  const hsize_t count[2] = {static_cast<hsize_t>(local_rows), columns};
+  const hid_t memory_space = H5Screate_simple(rank, count, nullptr);
+  if (local_rows > 0) {
+    H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  } else {
+    H5Sselect_none(file_space);
+    H5Sselect_none(memory_space);
+  }
+  const hid_t transfer = H5Pcreate(H5P_DATASET_XFER);
+  H5Pset_dxpl_mpio(transfer, H5FD_MPIO_COLLECTIVE);
+  // An empty dataset is created but not written (HDF5 rejects a zero-size collective write).
+  const bool ok = dataset >= 0 &&
+                  (total == 0 ||
+                   H5Dwrite(dataset, type, memory_space, file_space, transfer, data) >= 0);
+  H5Pclose(transfer);
+  H5Sclose(memory_space);
+  H5Sclose(file_space);
+  if (dataset >= 0) H5Dclose(dataset);
+  return ok;
+}
+
+std::vector<double> read_all_rows(hid_t file, const char* name, hid_t type, size_t& rows) {
+  rows = 0;
+  const hid_t dataset = H5Dopen2(file, name, H5P_DEFAULT);
+  if (dataset < 0) throw InputError(std::string("checkpoint: no dataset '") + name + "'");
+  const hid_t space = H5Dget_space(dataset);
+  hsize_t dims[2] = {0, 1};
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  rows = static_cast<size_t>(dims[0]);
+  const int ndims = H5Sget_simple_extent_ndims(space);
+  std::vector<double> values(rows * (ndims > 1 ? dims[1] : 1));
+  bool ok = true;
+  if (!values.empty()) ok = H5Dread(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) >= 0;
+  H5Sclose(space);
+  H5Dclose(dataset);
+  if (!ok) throw InputError(std::string("checkpoint: cannot read '") + name + "'");
+  return values;
+}
+
 std::string ParticleWriter::file_name(PetscInt step) { return step_file("particles", step); }
 
 void ParticleWriter::write(PetscInt step, double time, const ParticleArrays& particles) {
@@ -170,9 +221,7 @@ void ParticleWriter::write(PetscInt step, double time, const ParticleArrays& par
   if (particles.position.size() != 3 * particles.region.size() ||
       particles.normal.size() != 3 * particles.region.size())
     throw RunError("particle writer: inconsistent particle arrays");
-  long long offset = 0, total = 0;
-  MPI_Exscan(&local, &offset, 1, MPI_LONG_LONG, MPI_SUM, comm_);
-  if (rank_of(comm_) == 0) offset = 0;
+  long long total = 0;
   MPI_Allreduce(&local, &total, 1, MPI_LONG_LONG, MPI_SUM, comm_);
 
   const hid_t access = H5Pcreate(H5P_FILE_ACCESS);
@@ -180,33 +229,10 @@ void ParticleWriter::write(PetscInt step, double time, const ParticleArrays& par
   const hid_t file = H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access);
   H5Pclose(access);
   if (file < 0) throw RunError("cannot create '" + temporary + "'");
-  const hid_t transfer = H5Pcreate(H5P_DATASET_XFER);
-  H5Pset_dxpl_mpio(transfer, H5FD_MPIO_COLLECTIVE);
-  bool ok = true;
-  // One dataset of `columns` values per particle, this rank's rows at `offset`.
-  auto write_dataset = [&](const char* name, hid_t type, const void* data, hsize_t columns) {
-    const hsize_t file_dims[2] = {static_cast<hsize_t>(total), columns};
-    const hid_t file_space = H5Screate_simple(columns > 1 ? 2 : 1, file_dims, nullptr);
-    const hid_t dataset = H5Dcreate2(file, name, type, file_space, H5P_DEFAULT, H5P_DEFAULT,
-                                     H5P_DEFAULT);
-    const hsize_t start[2] = {static_cast<hsize_t>(offset), 0};
-    const hsize_t count[2] = {static_cast<hsize_t>(local), columns};
-    const hid_t memory_space = H5Screate_simple(columns > 1 ? 2 : 1, count, nullptr);
-    if (local > 0) {
-      H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, count, nullptr);
-    } else {
-      H5Sselect_none(file_space);
-      H5Sselect_none(memory_space);
-    }
-    ok = ok && H5Dwrite(dataset, type, memory_space, file_space, transfer, data) >= 0;
-    H5Sclose(memory_space);
-    H5Sclose(file_space);
-    H5Dclose(dataset);
-  };
-  write_dataset("position", H5T_NATIVE_DOUBLE, particles.position.data(), 3);
-  write_dataset("normal", H5T_NATIVE_DOUBLE, particles.normal.data(), 3);
-  write_dataset("region", H5T_NATIVE_INT, particles.region.data(), 1);
-  H5Pclose(transfer);
+  bool ok = write_rows(file, comm_, "position", H5T_NATIVE_DOUBLE, particles.position.data(),
+                       local, 3);
+  ok = write_rows(file, comm_, "normal", H5T_NATIVE_DOUBLE, particles.normal.data(), local, 3) && ok;
+  ok = write_rows(file, comm_, "region", H5T_NATIVE_INT, particles.region.data(), local, 1) && ok;
   ok = H5Fclose(file) >= 0 && ok;
   int all_ok = ok ? 1 : 0;
   MPI_Allreduce(MPI_IN_PLACE, &all_ok, 1, MPI_INT, MPI_MIN, comm_);

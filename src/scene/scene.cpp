@@ -272,3 +272,69 @@ void build_scene(const Scene& scene, const Parameters& p, const Grid& grid, Regi
 }
 
 }  // namespace mlsls
+
+namespace mlsls {
+
+void initial_regional_level_sets(const Scene& scene, const Grid& grid, double band,
+                                 RegionalLevelSets& level_sets) {
+  const int dim = grid.dim();
+  std::vector<const Primitive*> spheres;
+  std::vector<size_t> sphere_primitive, others;
+  for (size_t i = 0; i < scene.primitives.size(); ++i) {
+    if (scene.primitives[i].kind == Primitive::Kind::sphere) {
+      spheres.push_back(&scene.primitives[i]);
+      sphere_primitive.push_back(i);
+    } else {
+      others.push_back(i);
+    }
+  }
+  const SphereIndex index(spheres, dim, grid.lower(), grid.upper());
+  const double tolerance = 1e-12 * grid.h();
+  // Signed distance of primitive P as a region boundary: inside a box only its faces off
+  // the walls count.
+  auto boundary_distance = [&](const Primitive& s, const std::array<double, 3>& x) {
+    const double d = s.signed_distance(x, dim);
+    if (s.kind != Primitive::Kind::box || d > 0) return d;
+    double inside = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < dim; ++a) {
+      if (s.lower[a] > grid.lower()[a] + tolerance) inside = std::min(inside, x[a] - s.lower[a]);
+      if (s.upper[a] < grid.upper()[a] - tolerance) inside = std::min(inside, s.upper[a] - x[a]);
+    }
+    return -inside;
+  };
+  const int slots = level_sets.slots();
+  PetscScalar* a = nullptr;
+  MLSLS_CALL(VecGetArray(level_sets.global(), &a));
+  const CellRange& r = grid.owned();
+  PetscInt local = 0;
+  std::vector<size_t> near;  // primitive indices that may matter at this cell
+  for (PetscInt k = r.begin[2]; k < r.end[2]; ++k)
+    for (PetscInt j = r.begin[1]; j < r.end[1]; ++j)
+      for (PetscInt i = r.begin[0]; i < r.end[0]; ++i, ++local) {
+        const std::array<double, 3> x = grid.cell_centre(i, j, k);
+        double* cell = &a[local * kSlotDofs];
+        clear_slots(cell);
+        near = others;
+        index.visit_near(x, band, [&](int s) { near.push_back(sphere_primitive[s]); });
+        std::sort(near.begin(), near.end());
+        near.erase(std::unique(near.begin(), near.end()), near.end());
+        std::vector<double> distance(near.size());
+        for (size_t m = 0; m < near.size(); ++m)
+          distance[m] = boundary_distance(scene.primitives[near[m]], x);
+        // Region k (primitive near[m]) = P_k minus the later primitives.
+        for (size_t m = 0; m < near.size(); ++m) {
+          double phi = distance[m];
+          for (size_t l = m + 1; l < near.size(); ++l) phi = std::max(phi, -distance[l]);
+          if (std::fabs(phi) < band) insert_slot(cell, slots, static_cast<int>(near[m]) + 1, phi);
+        }
+        // The ambient region 0 = the domain minus every primitive.
+        double phi0 = -std::numeric_limits<double>::infinity();
+        for (size_t m = 0; m < near.size(); ++m) phi0 = std::max(phi0, -distance[m]);
+        if (near.empty()) phi0 = -band;
+        if (std::fabs(phi0) < band) insert_slot(cell, slots, 0, phi0);
+      }
+  MLSLS_CALL(VecRestoreArray(level_sets.global(), &a));
+  level_sets.update_ghosts();
+}
+
+}  // namespace mlsls

@@ -71,6 +71,14 @@ class SphereIndex {
     return {-1, -1};
   }
 
+  // Calls f(sphere) for every sphere whose surface may lie within `radius` of x (and some
+  // farther ones).
+  template <class F>
+  void visit_near(const std::array<double, 3>& x, double radius, F&& f) const {
+    const int rings = static_cast<int>(std::ceil((radius + radius_max_) / bucket_)) + 1;
+    visit_ring_box(x, rings, f);
+  }
+
   // min over spheres of their signed distance at x (for x outside all spheres: the
   // distance to the nearest surface); +infinity without spheres.
   double nearest_surface(const std::array<double, 3>& x) const {

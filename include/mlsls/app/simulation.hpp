@@ -11,6 +11,10 @@
 #include "mlsls/grid/grid.hpp"
 #include "mlsls/grid/regions.hpp"
 #include "mlsls/io/output.hpp"
+#include "mlsls/io/surfaces.hpp"
+#include "mlsls/levelset/regional_level_sets.hpp"
+#include "mlsls/levelset/tracking.hpp"
+#include "mlsls/particles/particles.hpp"
 
 namespace mlsls {
 
@@ -34,6 +38,9 @@ class Simulation {
   Vec phi() const { return phi_; }
   Vec face_velocity() const { return face_velocity_; }
   Vec pressure() const { return pressure_; }
+  const Particles& particles() const { return particles_; }
+  RegionalLevelSets* level_sets() const { return level_sets_.get(); }
+  const TrackingStats& tracking_stats() const { return tracking_stats_; }
   double time() const { return time_; }
   PetscInt step_index() const { return step_; }
   // True when some enabled stage changes the state (false until the tracker or the flow
@@ -44,6 +51,7 @@ class Simulation {
   // Stages (one file each in src/app/).
   double compute_time_step() const;          // time_step.cpp
   void apply_prescribed_velocity(double t);  // simulation.cpp (flow/prescribed_velocity)
+  void track_interfaces();                   // simulation.cpp: paper 4.2.1-4.2.3 in order
   void write_output();                       // write_output.cpp
   void write_checkpoint_now();               // write_output.cpp
   void update_derived_fields();              // write_output.cpp: density, cell velocity
@@ -55,6 +63,13 @@ class Simulation {
   RegionTable regions_;
   std::unique_ptr<FieldWriter> field_writer_;
   std::unique_ptr<RegionCsv> region_csv_;
+  std::unique_ptr<ParticleWriter> particle_writer_;
+  std::unique_ptr<SurfaceWriter> surface_writer_;
+  std::unique_ptr<ParticleExchange> exchange_;
+  std::unique_ptr<RegionalLevelSets> level_sets_;  // null without tracking
+  Particles particles_;                            // MLSLS particles E (checkpointed)
+  TrackingStats tracking_stats_;
+  bool monitor_tracking_ = false;  // -tracking_monitor: one line of tracking counts per step
 
   // State (checkpointed).
   Vec chi_ = nullptr;            // region index per cell (chi_G)
@@ -72,6 +87,8 @@ class Simulation {
   Vec cell_velocity_ = nullptr;
 
   PetscLogStage stage_setup_ = 0, stage_prescribed_velocity_ = 0, stage_write_output_ = 0;
+  PetscLogStage stage_advect_particles_ = 0, stage_particles_to_grid_ = 0;
+  PetscLogStage stage_grid_to_particles_ = 0;
 };
 
 }  // namespace mlsls

@@ -38,6 +38,15 @@ struct SceneParameters {
   double approach_speed = 0.5;             // four_bubbles: initial speed toward the centre, m/s
 };
 
+// MLSLS interface tracking (paper 4.2), lengths in cells of size h.
+struct TrackingParameters {
+  bool enabled = true;             // particles + regional level sets; off: chi, phi stay fixed
+  PetscInt seed_per_cell = 0;      // n_seed; 0: 8 in 2D, 16 in 3D (paper 4.2.3)
+  double band = 4.0;               // narrow band r_N (cells)
+  double mls_radius = 2.0;         // MLS kernel radius r_mls (cells)
+  double remove_radius = 0.0;      // r_RM (cells); 0: h / (2 n_seed) in 2D, h / (2 sqrt(n_seed)) in 3D
+};
+
 struct Parameters {
   PetscInt dim = 2;                        // 2 or 3
   std::array<PetscInt, 3> cells = {128, 128, 128};  // cells per direction
@@ -59,6 +68,7 @@ struct Parameters {
   std::string restart_file;                // checkpoint to continue from
   PetscInt ghost_width = 3;                // ghost layers (MacCormack needs 2, MLS stencils 3)
   SceneParameters scene;
+  TrackingParameters tracking;
 };
 
 // Reads every option (collective). Throws InputError naming the option on a bad value.

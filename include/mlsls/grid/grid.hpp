@@ -5,6 +5,7 @@
 #include <petscdmda.h>
 
 #include <array>
+#include <vector>
 
 #include "mlsls/core/parameters.hpp"
 
@@ -44,6 +45,10 @@ class Grid {
   // Cell-centred 3-vectors for output (ParaView wants 3 components in 2D too).
   DM cell_vector_dm() const { return cell_vector_dm_; }
 
+  // A new DMDA with the cell decomposition and `dof` values per point; with `faces`, one
+  // more point per direction (as face_dm). The caller destroys it.
+  DM create_aligned_dm(PetscInt dof, bool faces) const;
+
   // Position of the centre of cell (i, j, k).
   std::array<double, 3> cell_centre(PetscInt i, PetscInt j, PetscInt k) const {
     return {lower_[0] + (i + 0.5) * h_, lower_[1] + (j + 0.5) * h_,
@@ -65,6 +70,8 @@ class Grid {
   std::array<double, 3> upper_;
   PetscInt ghost_width_;
   CellRange owned_;
+  std::array<PetscInt, 3> ranks_ = {1, 1, 1};         // ranks per direction
+  std::array<std::vector<PetscInt>, 3> cell_ranges_;  // cells per rank per direction
   DM cell_dm_ = nullptr;
   DM face_dm_ = nullptr;
   DM cell_vector_dm_ = nullptr;

@@ -10,6 +10,7 @@
 
 #include "mlsls/core/parameters.hpp"
 #include "mlsls/grid/grid.hpp"
+#include "mlsls/grid/level_set_slots.hpp"
 
 namespace mlsls {
 
@@ -22,6 +23,7 @@ struct Region {
   std::array<double, 3> centroid = {0, 0, 0};  // m
   std::array<double, 3> velocity = {0, 0, 0};  // m/s; volume-averaged
   double divergence_control = 0.0;             // integral of the volume error (Kim 2007)
+  long long cells = 0;                         // cells with chi = id
   std::string origin;                          // what created it, e.g. "sphere 3" or "ambient"
 };
 
@@ -33,10 +35,13 @@ class RegionTable {
   const Region& operator[](size_t i) const { return rows_[i]; }
   Region& operator[](size_t i) { return rows_[i]; }
 
-  // Volume, centroid and mean velocity of every region from the indicator chi (a cell counts
-  // wholly to region chi; first order in h until regional level sets exist) and cell-centred
-  // velocities (a cell_vector_dm vector). Collective; identical on all ranks.
-  void update_statistics(const Grid& grid, Vec chi, Vec cell_velocity);
+  // Volume, centroid and mean velocity of every region, collective and identical on all
+  // ranks. Without level sets a cell counts wholly to region chi (first order in h). With
+  // them (`slots`, the ghosted regional level sets) a cell holding a slot for region i
+  // counts H(-phi_i) to it, H the smoothed Heaviside of half-width 1.5 h, which is second
+  // order for smooth interfaces; cells deeper inside still count wholly to chi.
+  void update_statistics(const Grid& grid, Vec chi, Vec cell_velocity,
+                         const SlotView* slots = nullptr);
 
   // Flat encoding for checkpoints: kFieldsPerRegion numbers per region.
   static constexpr int kFieldsPerRegion = 13;

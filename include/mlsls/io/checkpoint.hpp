@@ -10,6 +10,7 @@
 #include "mlsls/grid/grid.hpp"
 #include "mlsls/grid/regions.hpp"
 #include "mlsls/io/output.hpp"
+#include "mlsls/particles/particles.hpp"
 
 namespace mlsls {
 
@@ -20,6 +21,8 @@ struct CheckpointState {
   std::vector<Vec> grid_fields;         // chi, phi, face velocity, pressure... (named Vecs)
   RegionTable* regions = nullptr;
   std::vector<OutputRecord>* field_outputs = nullptr;
+  Particles* particles = nullptr;                // owned particles; null without tracking
+  const ParticleExchange* exchange = nullptr;    // decides which rank keeps which on reading
 };
 
 std::string checkpoint_file_name(PetscInt step);

@@ -3,6 +3,7 @@
 // written under a temporary name and renamed, so a killed run never leaves a torn file.
 #pragma once
 
+#include <hdf5.h>
 #include <petscvec.h>
 
 #include <string>
@@ -44,6 +45,13 @@ class FieldWriter {
   std::vector<OutputRecord> history_;
   std::vector<std::string> scalar_names_, vector_names_;
 };
+
+// One dataset of `columns` values per row, this rank's `local_rows` rows placed after those
+// of lower ranks (collective; ranks without rows take part with empty selections).
+bool write_rows(hid_t file, MPI_Comm comm, const char* name, hid_t type, const void* data,
+                long long local_rows, unsigned columns);
+// A whole dataset converted to `type` (H5T_NATIVE_DOUBLE), on the calling rank.
+std::vector<double> read_all_rows(hid_t file, const char* name, hid_t type, size_t& rows);
 
 // Particles as point sets with attributes, in particles_<step>.h5 (hyperslab per rank).
 struct ParticleArrays {

@@ -9,6 +9,7 @@
 #include "mlsls/core/parameters.hpp"
 #include "mlsls/grid/grid.hpp"
 #include "mlsls/grid/regions.hpp"
+#include "mlsls/levelset/regional_level_sets.hpp"
 #include "mlsls/scene/primitives.hpp"
 
 namespace mlsls {
@@ -28,5 +29,13 @@ Scene make_scene(const Parameters& parameters);
 // Throws InputError for a region that covers no cell.
 void build_scene(const Scene& scene, const Parameters& parameters, const Grid& grid,
                  RegionTable& regions, Vec chi, Vec phi, Vec face_velocity);
+
+// The regional level sets phi_i of the scene in a band |phi_i| < band around each region's
+// boundary (paper 4.2.2), from the primitives' signed distances combined as set
+// differences: region k = P_k minus the later primitives, phi_k = max(d_k, -d_l, ...);
+// the ambient region's phi_0 = max over primitives of -d_l. Box faces on the domain walls
+// are walls, not interfaces.
+void initial_regional_level_sets(const Scene& scene, const Grid& grid, double band,
+                                 RegionalLevelSets& level_sets);
 
 }  // namespace mlsls

@@ -1,0 +1,79 @@
+// The geometric evolution of paper 4.2, one stage a file:
+//   advect_particles   (src/particles/advect_particles.cpp)   4.2.1
+//   particles_to_grid  (src/levelset/particles_to_grid.cpp)   4.2.2, Algorithm 1
+//   grid_to_particles  (src/levelset/grid_to_particles.cpp)   4.2.3, eq. (4), reseeding
+//   seed_particles     (src/particles/seed_particles.cpp)     initial particles
+#pragma once
+
+#include <petscvec.h>
+
+#include <cstdint>
+
+#include "mlsls/core/parameters.hpp"
+#include "mlsls/grid/grid.hpp"
+#include "mlsls/levelset/regional_level_sets.hpp"
+#include "mlsls/particles/particles.hpp"
+
+namespace mlsls {
+
+// What a tracking step did, summed over ranks.
+struct TrackingStats {
+  long long particles = 0;       // owned particles after the stage
+  long long band_cells = 0;      // cells holding at least one slot
+  long long overlap_cells = 0;   // two regions both claim the cell by more than h/2
+  long long vacuum_cells = 0;    // no region claims the cell by more than h/2
+  long long fallback_fits = 0;   // Algorithm 1 fell back to the closest particle
+  long long reseeded_cells = 0;  // (cell, region) pairs refilled
+  long long removed = 0;         // particles removed as too close to a neighbour
+  long long lost = 0;            // particles that left their region's band and were dropped
+};
+
+// Deterministic id of the k-th particle seeded in a cell's slot at a step: unique, and the
+// same whichever rank seeds it.
+std::int64_t seed_id(std::int64_t step, std::int64_t cell, int slot, int k, std::int64_t cells);
+
+// Projects x onto phi_i = 0 by `iterations` Newton steps x -= phi grad phi / |grad phi|^2
+// (eq. 4), writing the unit normal grad phi / |grad phi|; false if x leaves the band.
+bool project_to_interface(const SlotView& view, int region, double x[3], double normal[3],
+                          int iterations);
+
+// Whether phi_i = 0 passes through cell (i, j, k), from phi_i and its gradient at the centre
+// (the plane test |phi| <= h/2 sum_d |n_d|).
+bool interface_crosses_cell(const Grid& grid, const SlotView& view, PetscInt i, PetscInt j,
+                            PetscInt k, int region);
+
+// Seeds n_seed particles of `region` (slot `slot` of owned cell i, j, k) projected onto
+// phi_i = 0, appended to `particles`.
+void seed_cell(const Grid& grid, const TrackingParameters& tracking, const SlotView& view,
+               std::int64_t step, PetscInt i, PetscInt j, PetscInt k, int slot, int region,
+               Particles& particles);
+
+// Seeds n_seed particles in every owned cell that phi_i = 0 crosses, for each region i in its
+// slots, projected onto phi_i = 0 (paper 4.2.3); those landing outside the cell are
+// dropped. Uses the ghosted slots `view`.
+void seed_particles(const Grid& grid, const TrackingParameters& tracking, const SlotView& view,
+                    std::int64_t step, Particles& particles);
+
+// Moves owned particles through the face velocity (RK3, the field frozen over the step) and
+// advances normals by dn/dt = -(grad u)^T n (paper 4.2.1).
+void advect_particles(const Grid& grid, Vec face_velocity, double dt, Particles& particles);
+
+// Rebuilds the regional level sets from the particles (owned + halo) by Algorithm 1 in the
+// band, corrects overlap and vacuum, and sets phi_G = min_i phi_i and chi_G = argmin in the
+// band. Cells outside every band keep chi and get phi_G = -band (redistanced afterwards).
+// Owned particles get the normal of their region's MLS surface at their foot.
+TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& tracking,
+                                Particles& particles, int region_count,
+                                RegionalLevelSets& level_sets, Vec chi, Vec phi);
+
+// Moves particles onto the corrected phi_i = 0 (eq. 4, see the file), reseeds
+// thin cells and removes crowded particles (paper 4.2.3). Leaves owned particles only.
+TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& tracking,
+                                const SlotView& view, std::int64_t step,
+                                const ParticleExchange& exchange, Particles& particles);
+
+// Halo width that every MLS query of particles_to_grid needs: closest particle within r_N,
+// and its neighbours within 1.25 r_mls.
+double tracking_halo_width(const Grid& grid, const TrackingParameters& tracking);
+
+}  // namespace mlsls

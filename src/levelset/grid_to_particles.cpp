@@ -1,0 +1,183 @@
+// grid_to_particles (paper 4.2.3): project particles onto phi_i = 0 (eq. 4) with normals from
+// grad phi_i, refill interface cells holding fewer than n_seed / 2 particles with n_seed new
+// ones, and of two particles closer than r_RM remove the one with the larger number density.
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+#include <vector>
+
+#include "mlsls/levelset/tracking.hpp"
+#include "mlsls/mls/cell_list.hpp"
+
+namespace mlsls {
+
+namespace {
+
+std::int64_t owned_cell_of(const Grid& grid, const Particles& particles, size_t p) {
+  const CellRange& r = grid.owned();
+  PetscInt c[3] = {0, 0, 0};
+  for (int d = 0; d < grid.dim(); ++d) {
+    c[d] = static_cast<PetscInt>(std::floor((particles.position[d][p] - grid.lower()[d]) / grid.h()));
+    c[d] = std::clamp(c[d], r.begin[d], r.end[d] - 1);
+  }
+  return ((c[2] - r.begin[2]) * (r.end[1] - r.begin[1]) + (c[1] - r.begin[1])) *
+             (r.end[0] - r.begin[0]) +
+         (c[0] - r.begin[0]);
+}
+
+// Removal: particle p goes when a same-region neighbour q closer than r_RM has a smaller
+// (number density, id). Decided for all particles at once, so the result does not depend
+// on their order or on the rank count.
+template <int Dim>
+long long remove_crowded(const Grid& grid, const TrackingParameters& t, Particles& particles,
+                         int region_count) {
+  const double h = grid.h();
+  const double remove_radius = t.remove_radius * h;
+  const double density_radius = h;
+  Particles sorted = particles;  // owned + halo
+  std::vector<size_t> order(sorted.size());
+  for (size_t p = 0; p < order.size(); ++p) order[p] = p;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return sorted.region[a] != sorted.region[b] ? sorted.region[a] < sorted.region[b]
+                                                : sorted.id[a] < sorted.id[b];
+  });
+  std::vector<size_t> owned_index(sorted.size());
+  {
+    Particles copy = sorted;
+    for (size_t k = 0; k < order.size(); ++k) {
+      const size_t p = order[k];
+      for (int d = 0; d < 3; ++d) {
+        sorted.position[d][k] = copy.position[d][p];
+        sorted.normal[d][k] = copy.normal[d][p];
+      }
+      sorted.region[k] = copy.region[p];
+      sorted.id[k] = copy.id[p];
+      owned_index[k] = p;  // < particles.owned for owned ones
+    }
+  }
+  const std::vector<size_t> start = sorted.region_starts(region_count);
+  std::vector<char> keep(particles.owned, 1);
+  long long removed = 0;
+  std::vector<int> neighbours(4096);
+  for (int region = 0; region < region_count; ++region) {
+    const size_t begin = start[region], end = start[region + 1];
+    if (begin == end) continue;
+    const mls::ParticleView view = sorted.view(begin, end);
+    mls::CellList cell_list;
+    cell_list.build_around_particles(Dim, density_radius, view);
+    const mls::CellListView cells = cell_list.view();
+    std::vector<int> density(end - begin);
+    for (size_t a = 0; a < end - begin; ++a) {
+      const mls::Vec<Dim> x = mls::particle_position<Dim>(view, static_cast<int>(a));
+      density[a] = mls::gather_neighbours(cells, view, x, density_radius, neighbours.data(), 0);
+    }
+    for (size_t a = 0; a < end - begin; ++a) {
+      const size_t original = owned_index[begin + a];
+      if (original >= particles.owned) continue;  // a halo copy: its owner decides
+      const mls::Vec<Dim> x = mls::particle_position<Dim>(view, static_cast<int>(a));
+      const int found = mls::gather_neighbours(cells, view, x, remove_radius, neighbours.data(),
+                                               static_cast<int>(neighbours.size()));
+      for (int m = 0; m < std::min<int>(found, static_cast<int>(neighbours.size())); ++m) {
+        const size_t b = static_cast<size_t>(neighbours[m]);
+        if (b == a) continue;
+        const bool denser = density[a] != density[b]
+                                ? density[a] > density[b]
+                                : sorted.id[begin + a] > sorted.id[begin + b];
+        if (denser) {
+          keep[original] = 0;
+          ++removed;
+          break;
+        }
+      }
+    }
+  }
+  particles.keep_owned_where(keep);
+  return removed;
+}
+
+}  // namespace
+
+TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t,
+                                const SlotView& view, std::int64_t step,
+                                const ParticleExchange& exchange, Particles& particles) {
+  TrackingStats stats;
+  particles.resize(particles.owned);
+  const double h = grid.h();
+  // 1. Projection onto the corrected zero level set phi_i - m = 0 (eq. 4). A particle already
+  // lies on its own region's MLS surface, phi_i = 0, so it moves by the correction m along
+  // its (MLS) normal; projecting onto the (bi/tri)linear interpolant of phi_i instead would
+  // pull convex interfaces inward by about h^2 kappa / 8 at every step (measured: 11% area
+  // lost per radian of solid rotation at D/h 19). |m| is capped at h/2: a larger correction
+  // means the two regions disagree and the particle would jump across a thin film.
+  std::vector<char> keep(particles.owned, 1);
+  for (size_t p = 0; p < particles.owned; ++p) {
+    double x[3] = {particles.position[0][p], particles.position[1][p], particles.position[2][p]};
+    double phi = 0.0, g[3] = {0, 0, 0};
+    if (!interpolate_regional_phi(view, particles.region[p], x, &phi, g)) {
+      keep[p] = 0;  // the particle left its region's band: the region no longer claims it
+      ++stats.lost;
+      continue;
+    }
+    const double m = std::clamp(interpolate_correction(view, x), -0.5 * h, 0.5 * h);
+    for (int d = 0; d < grid.dim(); ++d)
+      particles.position[d][p] = std::clamp(x[d] + m * particles.normal[d][p],
+                                            grid.lower()[d] + 1e-9 * h, grid.upper()[d] - 1e-9 * h);
+  }
+  particles.keep_owned_where(keep);
+
+  // 2. Reseeding: (cell, region) pairs of the band with |phi_i| < h and < n_seed / 2 particles.
+  const CellRange& r = grid.owned();
+  const std::int64_t regions_key = 1 << 24;
+  std::unordered_map<std::int64_t, int> count;
+  for (size_t p = 0; p < particles.owned; ++p)
+    ++count[owned_cell_of(grid, particles, p) * regions_key + particles.region[p]];
+  std::unordered_map<std::int64_t, char> refill;
+  Particles seeded;
+  std::int64_t local = 0;
+  for (PetscInt k = r.begin[2]; k < r.end[2]; ++k)
+    for (PetscInt j = r.begin[1]; j < r.end[1]; ++j)
+      for (PetscInt i = r.begin[0]; i < r.end[0]; ++i, ++local) {
+        const double* cell = view.cell(static_cast<int>(i), static_cast<int>(j), static_cast<int>(k));
+        for (int s = 0; s < kMaxSlots; ++s) {
+          // Paper: cells with |phi_i| < h; we take those the interface actually crosses, since
+          // a cell near but off the interface never holds particles and would be refilled
+          // at every step.
+          if (cell[2 * s] == kNoRegion || std::fabs(cell[2 * s + 1]) >= h) continue;
+          const int region = static_cast<int>(cell[2 * s]);
+          if (!interface_crosses_cell(grid, view, i, j, k, region)) continue;
+          const auto it = count.find(local * regions_key + region);
+          if (it != count.end() && 2 * it->second >= t.seed_per_cell) continue;
+          refill[local * regions_key + region] = 1;
+          seed_cell(grid, t, view, step, i, j, k, s, region, seeded);
+          ++stats.reseeded_cells;
+        }
+      }
+  if (!refill.empty()) {
+    std::vector<char> keep_old(particles.owned, 1);
+    for (size_t p = 0; p < particles.owned; ++p)
+      if (refill.count(owned_cell_of(grid, particles, p) * regions_key + particles.region[p]))
+        keep_old[p] = 0;
+    particles.keep_owned_where(keep_old);
+  }
+  for (size_t p = 0; p < seeded.size(); ++p) particles.append(seeded, p);
+  particles.owned = particles.size();
+
+  // 3. Removal, with halo copies so that decisions near rank borders see both sides.
+  exchange.migrate(particles);
+  exchange.exchange_halo(particles, std::max(t.remove_radius, 1.0) * h + h);
+  int region_count = 0;
+  for (int region : particles.region) region_count = std::max(region_count, region + 1);
+  MPI_Allreduce(MPI_IN_PLACE, &region_count, 1, MPI_INT, MPI_MAX, grid.comm());
+  stats.removed = grid.dim() == 2 ? remove_crowded<2>(grid, t, particles, region_count)
+                                  : remove_crowded<3>(grid, t, particles, region_count);
+  stats.particles = static_cast<long long>(particles.owned);
+  long long counts[4] = {stats.particles, stats.reseeded_cells, stats.removed, stats.lost};
+  MPI_Allreduce(MPI_IN_PLACE, counts, 4, MPI_LONG_LONG, MPI_SUM, grid.comm());
+  stats.particles = counts[0];
+  stats.reseeded_cells = counts[1];
+  stats.removed = counts[2];
+  stats.lost = counts[3];
+  return stats;
+}
+
+}  // namespace mlsls

@@ -1,0 +1,165 @@
+// particles_to_grid (paper 4.2.2): regional level sets phi_i in the band from MLS fits on each
+// region's particles (Algorithm 1), the overlap/vacuum correction of Losasso et al. (subtract
+// the mean of the two smallest phi_i), phi_G = min_i phi_i and chi_G = argmin_i phi_i.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "mlsls/core/error.hpp"
+#include "mlsls/levelset/tracking.hpp"
+#include "mlsls/mls/signed_distance.hpp"
+
+namespace mlsls {
+
+double tracking_halo_width(const Grid& grid, const TrackingParameters& t) {
+  return (t.band + mls::kSearchRadiusFactor * t.mls_radius + 1.0) * grid.h();
+}
+
+namespace {
+
+// Algorithm 1 for every owned band cell of one region; slots updated in place.
+template <int Dim>
+void region_to_grid(const Grid& grid, const TrackingParameters& t, const Particles& sorted,
+                    const std::vector<size_t>& origin, size_t begin, size_t end, int region,
+                    PetscScalar* slots, Particles& particles, TrackingStats& stats) {
+  const mls::ParticleView view = sorted.view(begin, end);
+  const double h = grid.h();
+  mls::CellList cell_list;
+  cell_list.build_around_particles(Dim, t.mls_radius * h, view);
+  const mls::CellListView cells = cell_list.view();
+  mls::SurfaceParams params;
+  params.fit_radius = t.mls_radius * h;
+  params.closest_radius = t.band * h;
+  // Particle normals from their own region's MLS surface: the normal at the foot of each
+  // owned particle. The grid's grad phi_i (paper 4.2.3) is only first-order accurate and
+  // breaks down where a filament is a few cells thin; the MLS normal stays accurate there,
+  // and the neighbour selection n_p . n_q > 0 of the next fits depends on it.
+  for (size_t p = begin; p < end; ++p) {
+    if (origin[p] >= particles.owned) continue;
+    mls::Vec<Dim> x;
+    for (int d = 0; d < Dim; ++d) x[d] = sorted.position[d][p];
+    const mls::SurfaceSample<Dim> sample = mls::query_surface(cells, view, x, params);
+    if (!mls::has_surface_geometry(sample.status)) continue;
+    for (int d = 0; d < Dim; ++d) particles.normal[d][origin[p]] = sample.normal[d];
+  }
+  // Band cells: those within r_N of a cell holding one of the region's particles.
+  const CellRange& owned = grid.owned();
+  const int reach = static_cast<int>(std::ceil(t.band));
+  std::vector<std::int64_t> band;
+  auto key = [&](PetscInt i, PetscInt j, PetscInt k) {
+    return (static_cast<std::int64_t>(k) * grid.cells()[1] + j) * grid.cells()[0] + i;
+  };
+  for (size_t p = begin; p < end; ++p) {
+    PetscInt c[3] = {0, 0, 0};
+    for (int d = 0; d < Dim; ++d)
+      c[d] = static_cast<PetscInt>(std::floor((sorted.position[d][p] - grid.lower()[d]) / h));
+    for (int dk = (Dim == 3 ? -reach : 0); dk <= (Dim == 3 ? reach : 0); ++dk)
+      for (int dj = -reach; dj <= reach; ++dj)
+        for (int di = -reach; di <= reach; ++di) {
+          const PetscInt i = c[0] + di, j = c[1] + dj, k = c[2] + dk;
+          if (i < owned.begin[0] || i >= owned.end[0] || j < owned.begin[1] ||
+              j >= owned.end[1] || k < owned.begin[2] || k >= owned.end[2])
+            continue;
+          band.push_back(key(i, j, k));
+        }
+  }
+  std::sort(band.begin(), band.end());
+  band.erase(std::unique(band.begin(), band.end()), band.end());
+  const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];
+  const int slot_count = slots_for_dimension(Dim);
+  for (std::int64_t cell_key : band) {
+    const PetscInt i = cell_key % grid.cells()[0];
+    const PetscInt j = (cell_key / grid.cells()[0]) % grid.cells()[1];
+    const PetscInt k = cell_key / (static_cast<std::int64_t>(grid.cells()[0]) * grid.cells()[1]);
+    const std::array<double, 3> centre = grid.cell_centre(i, j, k);
+    mls::Vec<Dim> x;
+    for (int d = 0; d < Dim; ++d) x[d] = centre[d];
+    const mls::SurfaceSample<Dim> sample = mls::query_surface(cells, view, x, params);
+    if (sample.status == mls::SurfaceStatus::no_particle_in_range) continue;
+    if (!mls::has_surface_geometry(sample.status)) ++stats.fallback_fits;
+    if (std::fabs(sample.signed_distance) >= t.band * h) continue;
+    const PetscInt local =
+        ((k - owned.begin[2]) * ny + (j - owned.begin[1])) * nx + (i - owned.begin[0]);
+    insert_slot(&slots[local * kSlotDofs], slot_count, region, sample.signed_distance);
+  }
+}
+
+}  // namespace
+
+TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t,
+                                Particles& particles, int region_count,
+                                RegionalLevelSets& level_sets, Vec chi, Vec phi) {
+  TrackingStats stats;
+  // A canonical order (region, id) makes every fit independent of the rank count.
+  std::vector<size_t> origin(particles.size());
+  for (size_t p = 0; p < origin.size(); ++p) origin[p] = p;
+  std::sort(origin.begin(), origin.end(), [&](size_t a, size_t b) {
+    return particles.region[a] != particles.region[b] ? particles.region[a] < particles.region[b]
+                                                      : particles.id[a] < particles.id[b];
+  });
+  Particles sorted;
+  for (size_t p : origin) sorted.append(particles, p);
+  const std::vector<size_t> start = sorted.region_starts(region_count);
+
+  PetscScalar* slots = nullptr;
+  MLSLS_CALL(VecGetArray(level_sets.global(), &slots));
+  const PetscInt cells = grid.owned().count();
+  for (PetscInt c = 0; c < cells; ++c) clear_slots(&slots[c * kSlotDofs]);
+  for (int region = 0; region < region_count; ++region) {
+    if (start[region + 1] == start[region]) continue;
+    if (grid.dim() == 2)
+      region_to_grid<2>(grid, t, sorted, origin, start[region], start[region + 1], region, slots,
+                        particles, stats);
+    else
+      region_to_grid<3>(grid, t, sorted, origin, start[region], start[region + 1], region, slots,
+                        particles, stats);
+  }
+
+  // Correction, phi_G and chi_G per cell.
+  PetscScalar* chi_array = nullptr;
+  PetscScalar* phi_array = nullptr;
+  PetscScalar* correction = nullptr;
+  MLSLS_CALL(VecGetArray(level_sets.correction(), &correction));
+  MLSLS_CALL(VecGetArray(chi, &chi_array));
+  MLSLS_CALL(VecGetArray(phi, &phi_array));
+  const double h = grid.h();
+  for (PetscInt c = 0; c < cells; ++c) {
+    double* cell = &slots[c * kSlotDofs];
+    correction[c] = 0.0;
+    if (cell[0] == kNoRegion) {
+      phi_array[c] = -t.band * h;  // interior: redistanced later
+      continue;
+    }
+    ++stats.band_cells;
+    const bool two = cell[2] != kNoRegion;
+    if (two) {
+      // phi_a <= phi_b are the two smallest: overlap if both < 0, vacuum if both > 0.
+      if (cell[3] < -0.5 * h) ++stats.overlap_cells;
+      if (cell[1] > 0.5 * h) ++stats.vacuum_cells;
+      const double mean = 0.5 * (cell[1] + cell[3]);
+      correction[c] = mean;
+      for (int s = 0; s < kMaxSlots; ++s)
+        if (cell[2 * s] != kNoRegion) cell[2 * s + 1] -= mean;
+    } else if (cell[1] > 0.5 * h) {
+      ++stats.vacuum_cells;  // outside the only region tracked here
+    }
+    if (cell[1] <= 0.0) chi_array[c] = cell[0];
+    phi_array[c] = -std::fabs(cell[1]);
+  }
+  MLSLS_CALL(VecRestoreArray(phi, &phi_array));
+  MLSLS_CALL(VecRestoreArray(chi, &chi_array));
+  MLSLS_CALL(VecRestoreArray(level_sets.correction(), &correction));
+  MLSLS_CALL(VecRestoreArray(level_sets.global(), &slots));
+  level_sets.update_ghosts();
+
+  long long counts[4] = {stats.band_cells, stats.overlap_cells, stats.vacuum_cells,
+                         stats.fallback_fits};
+  MPI_Allreduce(MPI_IN_PLACE, counts, 4, MPI_LONG_LONG, MPI_SUM, grid.comm());
+  stats.band_cells = counts[0];
+  stats.overlap_cells = counts[1];
+  stats.vacuum_cells = counts[2];
+  stats.fallback_fits = counts[3];
+  return stats;
+}
+
+}  // namespace mlsls
