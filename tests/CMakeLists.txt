@@ -38,6 +38,7 @@ mlsls_add_mpi_test(test_io SOURCES io/test_output.cpp io/test_checkpoint.cpp)
 mlsls_add_mpi_test(test_mls SOURCES mls/test_mls.cpp RANKS 1)
 mlsls_add_mpi_test(test_redistance SOURCES levelset/test_redistance.cpp)
 mlsls_add_mpi_test(test_surfaces SOURCES levelset/test_surfaces.cpp)
+mlsls_add_mpi_test(test_tracking SOURCES validation/test_tracking.cpp)
 
 # The program as a user runs it: bad input must fail with a message naming the cause.
 add_subdirectory(cli)

@@ -37,9 +37,7 @@ Simulation::Simulation(MPI_Comm comm, const Parameters& parameters)
   field_writer_ = std::make_unique<FieldWriter>(*grid_, parameters_.output_dir);
   region_csv_ = std::make_unique<RegionCsv>(comm, parameters_.output_dir);
   exchange_ = std::make_unique<ParticleExchange>(*grid_);
-  PetscBool monitor = PETSC_FALSE;
-  MLSLS_CALL(PetscOptionsGetBool(nullptr, nullptr, "-tracking_monitor", &monitor, nullptr));
-  monitor_tracking_ = monitor == PETSC_TRUE;
+  monitor_tracking_ = parameters_.tracking.monitor;
   if (parameters_.tracking.enabled) {
     level_sets_ = std::make_unique<RegionalLevelSets>(*grid_);
     particle_writer_ = std::make_unique<ParticleWriter>(comm, parameters_.output_dir);
@@ -77,6 +75,10 @@ void Simulation::initialize() {
     // Later outputs of the run that wrote the checkpoint are superseded by this one.
     while (!field_writer_->history().empty() && field_writer_->history().back().step > step_)
       field_writer_->history().pop_back();
+    if (level_sets_) {
+      particle_writer_->restore_history(field_writer_->history());
+      surface_writer_->restore_history(field_writer_->history(), grid_->dim());
+    }
     last_output_step_ = step_;
     last_checkpoint_step_ = step_;
   } else {
@@ -152,7 +154,8 @@ void Simulation::track_interfaces() {
   // 4.2.3: particles back onto the grid's interface, reseeded.
   MLSLS_CALL(PetscLogStagePush(stage_grid_to_particles_));
   const TrackingStats correction =
-      grid_to_particles(*grid_, t, level_sets_->view(), step_ + 1, *exchange_, particles_);
+      grid_to_particles(*grid_, t, level_sets_->view(), step_ + 1,
+                        static_cast<int>(regions_.size()), *exchange_, particles_);
   tracking_stats_.particles = correction.particles;
   tracking_stats_.reseeded_cells = correction.reseeded_cells;
   tracking_stats_.removed = correction.removed;

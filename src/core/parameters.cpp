@@ -1,7 +1,9 @@
 // read_parameters: the one place that turns the PETSc options database into Parameters.
 #include "mlsls/core/parameters.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include "mlsls/core/error.hpp"
@@ -53,9 +55,43 @@ void require(bool ok, const std::string& message) {
   if (!ok) throw InputError(message);
 }
 
+// Options whose values must be numbers (comma-separated lists for the arrays). Checked
+// before PETSc parses them, so that "-cfl abc" is reported as such and not as a PETSc trace.
+const char* const kNumericOptions[] = {
+    "-dim", "-grid_cells", "-domain_lower", "-domain_upper", "-grid_ghost_width", "-end_time",
+    "-max_steps", "-cfl", "-max_dt", "-gravity", "-liquid_density", "-gas_density",
+    "-surface_tension", "-vortex_period", "-scene_liquid_below", "-scene_boxes",
+    "-scene_box_velocities", "-scene_spheres", "-scene_sphere_velocities", "-scene_bubbles",
+    "-scene_seed", "-scene_radius_min", "-scene_radius_max", "-scene_gap",
+    "-scene_approach_speed", "-output_every", "-checkpoint_every", "-tracking_seed_per_cell",
+    "-tracking_band", "-tracking_mls_radius", "-tracking_remove_radius"};
+
+void check_numeric_values() {
+  for (const char* name : kNumericOptions) {
+    char value[4096] = "";
+    PetscBool set = PETSC_FALSE;
+    MLSLS_CALL(PetscOptionsGetString(nullptr, nullptr, name, value, sizeof(value), &set));
+    if (!set) continue;
+    const std::string text = value;
+    if (text.empty()) throw InputError(std::string(name) + ": needs a value");
+    size_t start = 0;
+    while (start <= text.size()) {
+      const size_t comma = std::min(text.find(',', start), text.size());
+      const std::string item = text.substr(start, comma - start);
+      char* end = nullptr;
+      std::strtod(item.c_str(), &end);
+      if (item.empty() || end != item.c_str() + item.size())
+        throw InputError(std::string(name) + ": '" + item + "' is not a number (in '" + text +
+                         "')");
+      start = comma + 1;
+    }
+  }
+}
+
 // The options block: PETSc's macros return error codes, so it is a PetscErrorCode function;
 // range checks come after it, in read_parameters.
-PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output_dir_option) {
+PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output_dir_option,
+                               PetscBool& pack_option_set) {
   PetscFunctionBeginUser;
   SceneParameters& s = p.scene;
   PetscOptionsBegin(comm, nullptr, "mlsls: MLS/level-set particle solver for bubbles and foams",
@@ -160,6 +196,12 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
                                   nullptr, path, path, sizeof(path), &set));
     if (set) s.sphere_file = path;
   }
+  PetscCall(PetscOptionsHasName(nullptr, nullptr, "-scene_bubbles", &pack_option_set));
+  if (!pack_option_set) PetscCall(PetscOptionsHasName(nullptr, nullptr, "-scene_seed", &pack_option_set));
+  if (!pack_option_set)
+    PetscCall(PetscOptionsHasName(nullptr, nullptr, "-scene_radius_min", &pack_option_set));
+  if (!pack_option_set)
+    PetscCall(PetscOptionsHasName(nullptr, nullptr, "-scene_radius_max", &pack_option_set));
   PetscCall(PetscOptionsInt("-scene_bubbles", "random_pack: number of bubbles", nullptr,
                              s.bubbles, &s.bubbles, nullptr));
   PetscCall(PetscOptionsInt("-scene_seed", "random_pack: random seed", nullptr, s.seed, &s.seed,
@@ -187,6 +229,10 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
                                &t.band, nullptr));
     PetscCall(PetscOptionsReal("-tracking_mls_radius", "MLS kernel radius r_mls (cells)", nullptr,
                                t.mls_radius, &t.mls_radius, nullptr));
+    PetscBool monitor = t.monitor ? PETSC_TRUE : PETSC_FALSE;
+    PetscCall(PetscOptionsBool("-tracking_monitor", "Print tracking counts every step", nullptr,
+                               monitor, &monitor, nullptr));
+    t.monitor = monitor == PETSC_TRUE;
     PetscCall(PetscOptionsReal("-tracking_remove_radius",
                                "Particle removal distance r_RM (cells; 0: from n_seed)", nullptr,
                                t.remove_radius, &t.remove_radius, nullptr));
@@ -221,7 +267,9 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   MLSLS_CALL(PetscOptionsHasHelp(nullptr, &help));
   SceneParameters& s = p.scene;
   std::string output_dir_option;
-  MLSLS_CALL(process_options(comm, p, output_dir_option));
+  check_numeric_values();
+  PetscBool pack_option_set = PETSC_FALSE;
+  MLSLS_CALL(process_options(comm, p, output_dir_option, pack_option_set));
 
 
   if (help) return false;
@@ -257,6 +305,8 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   require(p.gas_density > 0, "-gas_density: must be positive");
   require(p.surface_tension >= 0, "-surface_tension: must be >= 0");
   require(p.vortex_period > 0, "-vortex_period: must be positive");
+  require(!(p.prescribed_velocity == PrescribedVelocity::single_vortex && p.dim != 2),
+          "-prescribed_velocity single_vortex: 2D only (use -dim 2)");
   require(p.output_every >= 0, "-output_every: must be >= 0");
   require(p.checkpoint_every >= 0, "-checkpoint_every: must be >= 0");
   require(s.boxes.size() % (2 * p.dim) == 0,
@@ -273,6 +323,8 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
           "-scene_sphere_velocities: need dim values for each of the " +
               std::to_string(s.spheres.size() / (p.dim + 1)) + " spheres");
   require(s.bubbles >= 0, "-scene_bubbles: must be >= 0");
+  require(!pack_option_set || s.preset == ScenePreset::random_pack,
+          "-scene_bubbles, -scene_seed, -scene_radius_min/max apply to -scene random_pack only");
   require(s.radius_min > 0 && s.radius_max >= s.radius_min,
           "-scene_radius_min/-scene_radius_max: need 0 < min <= max");
   require(s.gap >= 0, "-scene_gap: must be >= 0");

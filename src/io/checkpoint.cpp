@@ -2,6 +2,7 @@
 
 #include <petscviewerhdf5.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -111,6 +112,15 @@ void write_checkpoint(const Grid& grid, const std::string& dir, const Checkpoint
     const std::string name = std::string("cells_") + "xyz"[d];
     MLSLS_CALL(PetscViewerHDF5WriteAttribute(viewer, "/", name.c_str(), PETSC_INT, &n));
   }
+  for (int d = 0; d < 3; ++d) {
+    const double lower = grid.lower()[d], upper = grid.upper()[d];
+    MLSLS_CALL(PetscViewerHDF5WriteAttribute(viewer, "/", (std::string("lower_") + "xyz"[d]).c_str(),
+                                             PETSC_DOUBLE, &lower));
+    MLSLS_CALL(PetscViewerHDF5WriteAttribute(viewer, "/", (std::string("upper_") + "xyz"[d]).c_str(),
+                                             PETSC_DOUBLE, &upper));
+  }
+  const PetscInt tracking = state.particles ? 1 : 0;
+  MLSLS_CALL(PetscViewerHDF5WriteAttribute(viewer, "/", "tracking", PETSC_INT, &tracking));
   MLSLS_CALL(PetscViewerHDF5WriteAttribute(viewer, "/", "step", PETSC_INT, &state.step));
   MLSLS_CALL(PetscViewerHDF5WriteAttribute(viewer, "/", "time", PETSC_DOUBLE, &state.time));
   MLSLS_CALL(PetscViewerHDF5WriteAttribute(viewer, "/", "dt", PETSC_DOUBLE, &state.dt));
@@ -147,6 +157,21 @@ void read_checkpoint(const Grid& grid, const std::string& path, CheckpointState&
     MLSLS_CALL(PetscViewerHDF5ReadAttribute(viewer, "/", name.c_str(), PETSC_INT, nullptr, &n));
     if (n != grid.cells()[d]) mismatch += " " + name + " " + std::to_string(n);
   }
+  for (int d = 0; d < 3; ++d) {
+    for (int bound = 0; bound < 2; ++bound) {
+      const std::string name = std::string(bound ? "upper_" : "lower_") + "xyz"[d];
+      double value = 0.0;
+      MLSLS_CALL(PetscViewerHDF5ReadAttribute(viewer, "/", name.c_str(), PETSC_DOUBLE, nullptr,
+                                              &value));
+      const double here = bound ? grid.upper()[d] : grid.lower()[d];
+      if (std::fabs(value - here) > 1e-12 * (1.0 + std::fabs(here)))
+        mismatch += " domain " + name + " " + std::to_string(value);
+    }
+  }
+  PetscInt tracking = 0;
+  MLSLS_CALL(PetscViewerHDF5ReadAttribute(viewer, "/", "tracking", PETSC_INT, nullptr, &tracking));
+  if ((tracking != 0) != (state.particles != nullptr))
+    mismatch += tracking ? " -tracking 1" : " -tracking 0";
   if (!mismatch.empty()) {
     MLSLS_CALL(PetscViewerDestroy(&viewer));
     throw InputError("-restart: '" + path + "' was written for another grid (" + mismatch +

@@ -194,6 +194,38 @@ bool write_rows(hid_t file, MPI_Comm comm, const char* name, hid_t type, const v
   return ok;
 }
 
+long long dataset_rows(MPI_Comm comm, const std::string& path, const char* name) {
+  long long rows = -1;
+  if (rank_of(comm) == 0) {
+    H5E_BEGIN_TRY {
+      const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+      if (file >= 0) {
+        const hid_t dataset = H5Dopen2(file, name, H5P_DEFAULT);
+        if (dataset >= 0) {
+          const hid_t space = H5Dget_space(dataset);
+          hsize_t dims[2] = {0, 0};
+          H5Sget_simple_extent_dims(space, dims, nullptr);
+          rows = static_cast<long long>(dims[0]);
+          H5Sclose(space);
+          H5Dclose(dataset);
+        }
+        H5Fclose(file);
+      }
+    }
+    H5E_END_TRY;
+  }
+  MPI_Bcast(&rows, 1, MPI_LONG_LONG, 0, comm);
+  return rows;
+}
+
+void ParticleWriter::restore_history(const std::vector<OutputRecord>& steps) {
+  history_.clear();
+  for (const OutputRecord& r : steps) {
+    const long long rows = dataset_rows(comm_, dir_ + "/" + file_name(r.step), "region");
+    if (rows >= 0) history_.push_back({r.step, r.time, static_cast<PetscInt>(rows)});
+  }
+}
+
 std::vector<double> read_all_rows(hid_t file, const char* name, hid_t type, size_t& rows) {
   rows = 0;
   const hid_t dataset = H5Dopen2(file, name, H5P_DEFAULT);

@@ -409,6 +409,16 @@ void SurfaceWriter::write(PetscInt step, double time, const SurfaceMesh& mesh) {
   write_xdmf();
 }
 
+void SurfaceWriter::restore_history(const std::vector<OutputRecord>& steps, int dim) {
+  history_.clear();
+  for (const OutputRecord& r : steps) {
+    const std::string path = dir_ + "/" + file_name(r.step);
+    const long long vertices = dataset_rows(comm_, path, "vertices");
+    const long long elements = dataset_rows(comm_, path, "region");
+    if (vertices >= 0 && elements >= 0) history_.push_back({r.step, r.time, vertices, elements, dim});
+  }
+}
+
 void SurfaceWriter::write_xdmf() const {
   if (rank_of(comm_) != 0) return;
   std::ostringstream x;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mlsls/levelset/tracking.hpp"
+#include "mlsls/levelset/region_surfaces.hpp"
 #include "mlsls/mls/cell_list.hpp"
 
 namespace mlsls {
@@ -95,10 +96,24 @@ long long remove_crowded(const Grid& grid, const TrackingParameters& t, Particle
   return removed;
 }
 
+// A new particle must lie near the particles it was fitted to: a quadratic extrapolated a
+// few cells off (at an under-resolved tip) would plant particles where the region is not.
+bool near_closest(const RegionSurfaces& surfaces, int region, int closest, const double* foot,
+                  int dim, double h) {
+  if (closest < 0) return false;
+  const size_t p = surfaces.begin(region) + static_cast<size_t>(closest);
+  double d2 = 0.0;
+  for (int d = 0; d < dim; ++d) {
+    const double delta = foot[d] - surfaces.sorted().position[d][p];
+    d2 += delta * delta;
+  }
+  return d2 <= h * h;
+}
+
 }  // namespace
 
 TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t,
-                                const SlotView& view, std::int64_t step,
+                                const SlotView& view, std::int64_t step, int region_count,
                                 const ParticleExchange& exchange, Particles& particles) {
   TrackingStats stats;
   particles.resize(particles.owned);
@@ -113,7 +128,7 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t,
   for (size_t p = 0; p < particles.owned; ++p) {
     double x[3] = {particles.position[0][p], particles.position[1][p], particles.position[2][p]};
     double phi = 0.0, g[3] = {0, 0, 0};
-    if (!interpolate_regional_phi(view, particles.region[p], x, &phi, g)) {
+    if (particles.region[p] < 0 || !interpolate_regional_phi(view, particles.region[p], x, &phi, g)) {
       keep[p] = 0;  // the particle left its region's band: the region no longer claims it
       ++stats.lost;
       continue;
@@ -125,7 +140,14 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t,
   }
   particles.keep_owned_where(keep);
 
-  // 2. Reseeding: (cell, region) pairs of the band with |phi_i| < h and < n_seed / 2 particles.
+  // 2. Reseeding: (cell, region) pairs the interface crosses that hold fewer than n_seed / 2
+  // particles get n_seed new ones. New particles are the MLS feet (Algorithm 1) of random
+  // points of the cell on the region's own particles, shifted by the correction like the
+  // others; only where the region has no particles near does the grid's phi_i place them.
+  exchange.migrate(particles);
+  exchange.exchange_halo(particles, tracking_halo_width(grid, t));
+  const RegionSurfaces surfaces(grid, t, particles, region_count);
+  particles.resize(particles.owned);
   const CellRange& r = grid.owned();
   const std::int64_t regions_key = 1 << 24;
   std::unordered_map<std::int64_t, int> count;
@@ -133,6 +155,8 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t,
     ++count[owned_cell_of(grid, particles, p) * regions_key + particles.region[p]];
   std::unordered_map<std::int64_t, char> refill;
   Particles seeded;
+  const std::int64_t total_cells =
+      static_cast<std::int64_t>(grid.cells()[0]) * grid.cells()[1] * grid.cells()[2];
   std::int64_t local = 0;
   for (PetscInt k = r.begin[2]; k < r.end[2]; ++k)
     for (PetscInt j = r.begin[1]; j < r.end[1]; ++j)
@@ -148,8 +172,48 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t,
           const auto it = count.find(local * regions_key + region);
           if (it != count.end() && 2 * it->second >= t.seed_per_cell) continue;
           refill[local * regions_key + region] = 1;
-          seed_cell(grid, t, view, step, i, j, k, s, region, seeded);
           ++stats.reseeded_cells;
+          if (region >= region_count || !surfaces.has_particles(region)) {
+            seed_cell(grid, t, view, step, i, j, k, s, region, seeded);
+            continue;
+          }
+          const std::int64_t global_cell =
+              i + grid.cells()[0] * (j + static_cast<std::int64_t>(grid.cells()[1]) * k);
+          const std::array<double, 3> centre = grid.cell_centre(i, j, k);
+          for (int q = 0; q < t.seed_per_cell; ++q) {
+            const std::int64_t id = seed_id(step, global_cell, s, q, total_cells);
+            double x[3], n[3] = {0, 0, 0};
+            random_point_in_cell(id, centre, h, grid.dim(), x);
+            double foot[3] = {x[0], x[1], x[2]};
+            bool ok = false;
+            if (grid.dim() == 2) {
+              const mls::SurfaceSample<2> sample = surfaces.query<2>(region, {{x[0], x[1]}});
+              ok = mls::has_surface_geometry(sample.status) &&
+                   near_closest(surfaces, region, sample.closest_particle, sample.foot.component,
+                               grid.dim(), h);
+              for (int d = 0; d < 2 && ok; ++d) {
+                foot[d] = sample.foot[d];
+                n[d] = sample.normal[d];
+              }
+            } else {
+              const mls::SurfaceSample<3> sample = surfaces.query<3>(region, {{x[0], x[1], x[2]}});
+              ok = mls::has_surface_geometry(sample.status) &&
+                   near_closest(surfaces, region, sample.closest_particle, sample.foot.component,
+                               grid.dim(), h);
+              for (int d = 0; d < 3 && ok; ++d) {
+                foot[d] = sample.foot[d];
+                n[d] = sample.normal[d];
+              }
+            }
+            if (!ok) continue;
+            const double m = std::clamp(interpolate_correction(view, foot), -0.5 * h, 0.5 * h);
+            bool inside = true;
+            for (int d = 0; d < grid.dim(); ++d) {
+              foot[d] += m * n[d];
+              inside = inside && std::fabs(foot[d] - centre[d]) <= 0.5 * h;
+            }
+            if (inside) seeded.push_back(foot, n, region, id);
+          }
         }
       }
   if (!refill.empty()) {
@@ -165,9 +229,6 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t,
   // 3. Removal, with halo copies so that decisions near rank borders see both sides.
   exchange.migrate(particles);
   exchange.exchange_halo(particles, std::max(t.remove_radius, 1.0) * h + h);
-  int region_count = 0;
-  for (int region : particles.region) region_count = std::max(region_count, region + 1);
-  MPI_Allreduce(MPI_IN_PLACE, &region_count, 1, MPI_INT, MPI_MAX, grid.comm());
   stats.removed = grid.dim() == 2 ? remove_crowded<2>(grid, t, particles, region_count)
                                   : remove_crowded<3>(grid, t, particles, region_count);
   stats.particles = static_cast<long long>(particles.owned);

@@ -7,7 +7,7 @@
 
 #include "mlsls/core/error.hpp"
 #include "mlsls/levelset/tracking.hpp"
-#include "mlsls/mls/signed_distance.hpp"
+#include "mlsls/levelset/region_surfaces.hpp"
 
 namespace mlsls {
 
@@ -19,28 +19,27 @@ namespace {
 
 // Algorithm 1 for every owned band cell of one region; slots updated in place.
 template <int Dim>
-void region_to_grid(const Grid& grid, const TrackingParameters& t, const Particles& sorted,
-                    const std::vector<size_t>& origin, size_t begin, size_t end, int region,
-                    PetscScalar* slots, Particles& particles, TrackingStats& stats) {
-  const mls::ParticleView view = sorted.view(begin, end);
+void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionSurfaces& surfaces,
+                    int region, PetscScalar* slots, Particles& particles, TrackingStats& stats) {
+  const Particles& sorted = surfaces.sorted();
+  const size_t begin = surfaces.begin(region), end = surfaces.end(region);
   const double h = grid.h();
-  mls::CellList cell_list;
-  cell_list.build_around_particles(Dim, t.mls_radius * h, view);
-  const mls::CellListView cells = cell_list.view();
-  mls::SurfaceParams params;
-  params.fit_radius = t.mls_radius * h;
-  params.closest_radius = t.band * h;
   // Particle normals from their own region's MLS surface: the normal at the foot of each
   // owned particle. The grid's grad phi_i (paper 4.2.3) is only first-order accurate and
   // breaks down where a filament is a few cells thin; the MLS normal stays accurate there,
   // and the neighbour selection n_p . n_q > 0 of the next fits depends on it.
   for (size_t p = begin; p < end; ++p) {
-    if (origin[p] >= particles.owned) continue;
+    if (surfaces.origin(p) >= particles.owned) continue;
     mls::Vec<Dim> x;
     for (int d = 0; d < Dim; ++d) x[d] = sorted.position[d][p];
-    const mls::SurfaceSample<Dim> sample = mls::query_surface(cells, view, x, params);
-    if (!mls::has_surface_geometry(sample.status)) continue;
-    for (int d = 0; d < Dim; ++d) particles.normal[d][origin[p]] = sample.normal[d];
+    const mls::SurfaceSample<Dim> sample = surfaces.query<Dim>(region, x);
+    // A stray particle (no fit through it, or one passing more than h/2 away) would keep a
+    // band of its own alive; it is marked and dropped by grid_to_particles.
+    if (!mls::has_surface_geometry(sample.status) || norm(sample.foot - x) > 0.5 * h) {
+      particles.region[surfaces.origin(p)] = -1;
+      continue;
+    }
+    for (int d = 0; d < Dim; ++d) particles.normal[d][surfaces.origin(p)] = sample.normal[d];
   }
   // Band cells: those within r_N of a cell holding one of the region's particles.
   const CellRange& owned = grid.owned();
@@ -74,7 +73,7 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const Particl
     const std::array<double, 3> centre = grid.cell_centre(i, j, k);
     mls::Vec<Dim> x;
     for (int d = 0; d < Dim; ++d) x[d] = centre[d];
-    const mls::SurfaceSample<Dim> sample = mls::query_surface(cells, view, x, params);
+    const mls::SurfaceSample<Dim> sample = surfaces.query<Dim>(region, x);
     if (sample.status == mls::SurfaceStatus::no_particle_in_range) continue;
     if (!mls::has_surface_geometry(sample.status)) ++stats.fallback_fits;
     if (std::fabs(sample.signed_distance) >= t.band * h) continue;
@@ -91,29 +90,47 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t,
                                 RegionalLevelSets& level_sets, Vec chi, Vec phi) {
   TrackingStats stats;
   // A canonical order (region, id) makes every fit independent of the rank count.
-  std::vector<size_t> origin(particles.size());
-  for (size_t p = 0; p < origin.size(); ++p) origin[p] = p;
-  std::sort(origin.begin(), origin.end(), [&](size_t a, size_t b) {
-    return particles.region[a] != particles.region[b] ? particles.region[a] < particles.region[b]
-                                                      : particles.id[a] < particles.id[b];
-  });
-  Particles sorted;
-  for (size_t p : origin) sorted.append(particles, p);
-  const std::vector<size_t> start = sorted.region_starts(region_count);
-
+  const RegionSurfaces surfaces(grid, t, particles, region_count);
   PetscScalar* slots = nullptr;
   MLSLS_CALL(VecGetArray(level_sets.global(), &slots));
   const PetscInt cells = grid.owned().count();
   for (PetscInt c = 0; c < cells; ++c) clear_slots(&slots[c * kSlotDofs]);
   for (int region = 0; region < region_count; ++region) {
-    if (start[region + 1] == start[region]) continue;
+    if (!surfaces.has_particles(region)) continue;
     if (grid.dim() == 2)
-      region_to_grid<2>(grid, t, sorted, origin, start[region], start[region + 1], region, slots,
-                        particles, stats);
+      region_to_grid<2>(grid, t, surfaces, region, slots, particles, stats);
     else
-      region_to_grid<3>(grid, t, sorted, origin, start[region], start[region + 1], region, slots,
-                        particles, stats);
+      region_to_grid<3>(grid, t, surfaces, region, slots, particles, stats);
   }
+
+  // The indicator before this step, with ghosts: interfaces move less than a cell per step
+  // (CFL), so a cell may only join a region that one of its neighbours belonged to. This
+  // keeps a wrong fit at an under-resolved tip from planting an island of that region.
+  Vec previous_chi = nullptr;
+  MLSLS_CALL(DMGetLocalVector(grid.cell_dm(), &previous_chi));
+  MLSLS_CALL(VecSet(previous_chi, -1.0));
+  MLSLS_CALL(DMGlobalToLocalBegin(grid.cell_dm(), chi, INSERT_VALUES, previous_chi));
+  MLSLS_CALL(DMGlobalToLocalEnd(grid.cell_dm(), chi, INSERT_VALUES, previous_chi));
+  const PetscScalar* old_chi = nullptr;
+  MLSLS_CALL(VecGetArrayRead(previous_chi, &old_chi));
+  PetscInt gs[3] = {0, 0, 0}, gm[3] = {1, 1, 1};
+  MLSLS_CALL(DMDAGetGhostCorners(grid.cell_dm(), &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]));
+  if (grid.dim() == 2) { gs[2] = 0; gm[2] = 1; }
+  const CellRange& owned = grid.owned();
+  auto neighbour_was = [&](PetscInt c, double region) {
+    const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];
+    const PetscInt i = owned.begin[0] + c % nx, j = owned.begin[1] + (c / nx) % ny,
+                   k = owned.begin[2] + c / (nx * ny);
+    const int reach_z = grid.dim() == 3 ? 1 : 0;
+    for (int dk = -reach_z; dk <= reach_z; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const PetscInt a = i + di - gs[0], b = j + dj - gs[1], e = k + dk - gs[2];
+          if (a < 0 || b < 0 || e < 0 || a >= gm[0] || b >= gm[1] || e >= gm[2]) continue;
+          if (PetscRealPart(old_chi[(e * gm[1] + b) * gm[0] + a]) == region) return true;
+        }
+    return false;
+  };
 
   // Correction, phi_G and chi_G per cell.
   PetscScalar* chi_array = nullptr;
@@ -143,12 +160,15 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t,
     } else if (cell[1] > 0.5 * h) {
       ++stats.vacuum_cells;  // outside the only region tracked here
     }
-    if (cell[1] <= 0.0) chi_array[c] = cell[0];
+    if (cell[1] <= 0.0 && (cell[0] == chi_array[c] || neighbour_was(c, cell[0])))
+      chi_array[c] = cell[0];
     phi_array[c] = -std::fabs(cell[1]);
   }
   MLSLS_CALL(VecRestoreArray(phi, &phi_array));
   MLSLS_CALL(VecRestoreArray(chi, &chi_array));
   MLSLS_CALL(VecRestoreArray(level_sets.correction(), &correction));
+  MLSLS_CALL(VecRestoreArrayRead(previous_chi, &old_chi));
+  MLSLS_CALL(DMRestoreLocalVector(grid.cell_dm(), &previous_chi));
   MLSLS_CALL(VecRestoreArray(level_sets.global(), &slots));
   level_sets.update_ghosts();
 

@@ -54,6 +54,17 @@ bool interface_crosses_cell(const Grid& grid, const SlotView& view, PetscInt i, 
   return std::fabs(phi) <= reach;
 }
 
+void random_point_in_cell(std::int64_t id, const std::array<double, 3>& centre, double h,
+                          int dim, double x[3]) {
+  std::uint64_t bits = mix(static_cast<std::uint64_t>(id));
+  for (int d = 0; d < 3; ++d) {
+    x[d] = centre[d];
+    if (d >= dim) continue;
+    bits = mix(bits);
+    x[d] += h * (static_cast<double>(bits >> 11) * 0x1.0p-53 - 0.5);
+  }
+}
+
 void seed_cell(const Grid& grid, const TrackingParameters& tracking, const SlotView& view,
                std::int64_t step, PetscInt i, PetscInt j, PetscInt k, int slot, int region,
                Particles& particles) {
@@ -64,12 +75,8 @@ void seed_cell(const Grid& grid, const TrackingParameters& tracking, const SlotV
   const double h = grid.h();
   for (int s = 0; s < tracking.seed_per_cell; ++s) {
     const std::int64_t id = seed_id(step, cell, slot, s, cells);
-    std::uint64_t bits = mix(static_cast<std::uint64_t>(id));
-    double x[3] = {centre[0], centre[1], centre[2]}, n[3] = {0, 0, 0};
-    for (int d = 0; d < grid.dim(); ++d) {
-      bits = mix(bits);
-      x[d] += h * (static_cast<double>(bits >> 11) * 0x1.0p-53 - 0.5);
-    }
+    double x[3], n[3] = {0, 0, 0};
+    random_point_in_cell(id, centre, h, grid.dim(), x);
     if (!project_to_interface(view, region, x, n, 3)) continue;
     // Only particles that land in this cell: the cell is seeded for its own piece of the
     // interface, its neighbours seed theirs.

@@ -14,7 +14,12 @@ mlsls_cli_error(negative_size "-grid_cells: need at least 4" -grid_cells -5)
 mlsls_cli_error(zero_cells "-grid_cells: need at least 4" -grid_cells 0)
 mlsls_cli_error(unknown_option "unknown or unused option -grdi_cells" -grdi_cells 64)
 mlsls_cli_error(missing_options_file "nothere.opts" -options_file ${CLI_DIR}/nothere.opts)
-mlsls_cli_error(malformed_options_file "two" -options_file ${CLI_DIR}/malformed.opts)
+mlsls_cli_error(malformed_options_file "-dim: 'two' is not a number"
+                -options_file ${CLI_DIR}/malformed.opts)
+mlsls_cli_error(malformed_value "-cfl: 'abc' is not a number" -cfl abc)
+mlsls_cli_error(option_of_another_scene "apply to -scene random_pack only" -scene_bubbles 50)
+mlsls_cli_error(vortex_in_3d "single_vortex: 2D only" -dim 3 -grid_cells 16
+                -prescribed_velocity single_vortex)
 mlsls_cli_error(missing_sphere_file "cannot open '.*nothere.csv'" -scene primitives
                 -scene_sphere_file ${CLI_DIR}/nothere.csv)
 mlsls_cli_error(malformed_sphere_file "bad_spheres.csv:2: expected" -scene primitives
@@ -27,6 +32,6 @@ mlsls_cli_error(missing_restart "-restart: cannot open" -restart ${CLI_DIR}/noth
 add_test(NAME cli.failed_runs_leave_output_untouched
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/untouched_output.sh ${MLSLS_MPIEXEC}
                  ${MLSLS_MPIEXEC_FLAGS} -n 2 -- $<TARGET_FILE:mlsls>)
-add_test(NAME cli.help_lists_options_with_units COMMAND ${RUN} -help)
-set_tests_properties(cli.help_lists_options_with_units PROPERTIES
-  PASS_REGULAR_EXPRESSION "-grid_cells.*-domain_upper.*\\(m\\).*-surface_tension.*\\(N/m\\)")
+# -help exits 0 and lists every option of the brief with its unit.
+add_test(NAME cli.help_lists_options_with_units
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_help.sh ${RUN} -help)

@@ -41,6 +41,7 @@ struct SceneParameters {
 // MLSLS interface tracking (paper 4.2), lengths in cells of size h.
 struct TrackingParameters {
   bool enabled = true;             // particles + regional level sets; off: chi, phi stay fixed
+  bool monitor = false;            // print tracking counts every step
   PetscInt seed_per_cell = 0;      // n_seed; 0: 8 in 2D, 16 in 3D (paper 4.2.3)
   double band = 4.0;               // narrow band r_N (cells)
   double mls_radius = 2.0;         // MLS kernel radius r_mls (cells)

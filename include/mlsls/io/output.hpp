@@ -50,6 +50,9 @@ class FieldWriter {
 // of lower ranks (collective; ranks without rows take part with empty selections).
 bool write_rows(hid_t file, MPI_Comm comm, const char* name, hid_t type, const void* data,
                 long long local_rows, unsigned columns);
+// Rows of dataset `name` in the HDF5 file at `path` (rank 0 reads, all ranks get it); -1 if
+// the file or dataset does not exist.
+long long dataset_rows(MPI_Comm comm, const std::string& path, const char* name);
 // A whole dataset converted to `type` (H5T_NATIVE_DOUBLE), on the calling rank.
 std::vector<double> read_all_rows(hid_t file, const char* name, hid_t type, size_t& rows);
 
@@ -66,6 +69,9 @@ class ParticleWriter {
   void write(PetscInt step, double time, const ParticleArrays& particles);
   std::vector<OutputRecord>& history() { return history_; }
   static std::string file_name(PetscInt step);
+  // On restart: the outputs of `steps` (those of the fields) that exist on disk, so that
+  // particles.xmf goes on listing them.
+  void restore_history(const std::vector<OutputRecord>& steps);
 
  private:
   void write_xdmf() const;

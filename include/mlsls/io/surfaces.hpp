@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "mlsls/grid/grid.hpp"
+#include "mlsls/io/output.hpp"
 
 namespace mlsls {
 
@@ -71,6 +72,8 @@ class SurfaceWriter {
   SurfaceWriter(MPI_Comm comm, std::string dir) : comm_(comm), dir_(std::move(dir)) {}
   void write(PetscInt step, double time, const SurfaceMesh& mesh);
   std::vector<SurfaceRecord>& history() { return history_; }
+  // On restart: the outputs of `steps` (those of the fields) that exist on disk.
+  void restore_history(const std::vector<OutputRecord>& steps, int dim);
   static std::string file_name(PetscInt step);
 
  private:

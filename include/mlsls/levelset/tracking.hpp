@@ -42,6 +42,11 @@ bool project_to_interface(const SlotView& view, int region, double x[3], double 
 bool interface_crosses_cell(const Grid& grid, const SlotView& view, PetscInt i, PetscInt j,
                             PetscInt k, int region);
 
+// A point of the cell around `centre` drawn from the particle id alone (any rank draws the
+// same).
+void random_point_in_cell(std::int64_t id, const std::array<double, 3>& centre, double h,
+                          int dim, double x[3]);
+
 // Seeds n_seed particles of `region` (slot `slot` of owned cell i, j, k) projected onto
 // phi_i = 0, appended to `particles`.
 void seed_cell(const Grid& grid, const TrackingParameters& tracking, const SlotView& view,
@@ -69,7 +74,7 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& trac
 // Moves particles onto the corrected phi_i = 0 (eq. 4, see the file), reseeds
 // thin cells and removes crowded particles (paper 4.2.3). Leaves owned particles only.
 TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& tracking,
-                                const SlotView& view, std::int64_t step,
+                                const SlotView& view, std::int64_t step, int region_count,
                                 const ParticleExchange& exchange, Particles& particles);
 
 // Halo width that every MLS query of particles_to_grid needs: closest particle within r_N,

@@ -1,0 +1,46 @@
+// Each region's MLS surface, ready for Algorithm 1 queries: the particles (owned + halo) in a
+// canonical (region, id) order, so that every fit is the same on any rank count, with one
+// cell list per region.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "mlsls/core/parameters.hpp"
+#include "mlsls/grid/grid.hpp"
+#include "mlsls/mls/signed_distance.hpp"
+#include "mlsls/particles/particles.hpp"
+
+namespace mlsls {
+
+class RegionSurfaces {
+ public:
+  RegionSurfaces(const Grid& grid, const TrackingParameters& tracking, const Particles& particles,
+                 int region_count);
+
+  int region_count() const { return static_cast<int>(start_.size()) - 1; }
+  bool has_particles(int region) const { return start_[region + 1] > start_[region]; }
+  // Sorted particles of `region`: [begin, end) of sorted().
+  size_t begin(int region) const { return start_[region]; }
+  size_t end(int region) const { return start_[region + 1]; }
+  const Particles& sorted() const { return sorted_; }
+  // Index in the particles given to the constructor of sorted particle k.
+  size_t origin(size_t k) const { return origin_[k]; }
+  const mls::SurfaceParams& params() const { return params_; }
+
+  // Algorithm 1 at x on `region`'s particles (status no_particle_in_range if none near).
+  template <int Dim>
+  mls::SurfaceSample<Dim> query(int region, const mls::Vec<Dim>& x) const {
+    return mls::query_surface(cell_lists_[region]->view(), sorted_.view(begin(region), end(region)),
+                              x, params_);
+  }
+
+ private:
+  Particles sorted_;
+  std::vector<size_t> origin_;
+  std::vector<size_t> start_;
+  std::vector<std::unique_ptr<mls::CellList>> cell_lists_;
+  mls::SurfaceParams params_;
+};
+
+}  // namespace mlsls
