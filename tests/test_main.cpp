@@ -24,8 +24,7 @@ int main(int argc, char** argv) {
 namespace mlsls::testing {
 
 std::string scratch_directory(const std::string& name) {
-  const std::string dir =
-      std::string("test_output/") + name + "_np" + std::to_string(size());
+  const std::string dir = std::string("test_output/") + name + "_np" + std::to_string(size());
   if (rank() == 0) {
     const std::string command = "rm -rf '" + dir + "' && mkdir -p '" + dir + "'";
     if (std::system(command.c_str()) != 0) ADD_FAILURE() << "cannot create " << dir;

@@ -105,8 +105,7 @@ void Simulation::initialize() {
   }
   region_csv_->open(restart, step_);
   MLSLS_CALL(PetscLogStagePop());
-  PetscPrintf(comm_,
-              "mlsls: %dD grid %d x %d%s%s, h = %g m, %zu regions, output in %s\n",
+  PetscPrintf(comm_, "mlsls: %dD grid %d x %d%s%s, h = %g m, %zu regions, output in %s\n",
               grid_->dim(), static_cast<int>(grid_->cells()[0]),
               static_cast<int>(grid_->cells()[1]), grid_->dim() == 3 ? " x " : "",
               grid_->dim() == 3 ? std::to_string(grid_->cells()[2]).c_str() : "", grid_->h(),
@@ -209,13 +208,11 @@ void Simulation::run() {
     PetscPrintf(comm_,
                 "step %6d  t %.6e s  dt %.3e s  CFL %.3f  regions %zu  particles %lld  "
                 "solver_its %d  wall %.3e s/step  left %.1f s\n",
-                static_cast<int>(step_), time_, dt_, max_speed * dt_ / grid_->h(),
-                regions_.size(), tracking_stats_.particles, 0, wall,
-                per_step * std::max(0.0, steps_left));
+                static_cast<int>(step_), time_, dt_, max_speed * dt_ / grid_->h(), regions_.size(),
+                tracking_stats_.particles, 0, wall, per_step * std::max(0.0, steps_left));
     const bool last = !(time_ < p.end_time - end_tolerance && step_ < p.max_steps);
     if ((p.output_every > 0 && step_ % p.output_every == 0) || last) write_output();
-    if ((p.checkpoint_every > 0 && step_ % p.checkpoint_every == 0) || last)
-      write_checkpoint_now();
+    if ((p.checkpoint_every > 0 && step_ % p.checkpoint_every == 0) || last) write_checkpoint_now();
   }
   if (step_ == first_step) write_checkpoint_now();
   PetscPrintf(comm_, "mlsls: done, %d steps to t = %g s in %.2f s\n",

@@ -36,7 +36,10 @@ void Simulation::update_derived_fields() {
   MLSLS_CALL(DMGlobalToLocalEnd(g.face_dm(), face_velocity_, INSERT_VALUES, local));
   PetscInt gs[3] = {0, 0, 0}, gm[3] = {1, 1, 1};
   MLSLS_CALL(DMDAGetGhostCorners(g.face_dm(), &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]));
-  if (dim == 2) { gs[2] = 0; gm[2] = 1; }
+  if (dim == 2) {
+    gs[2] = 0;
+    gm[2] = 1;
+  }
   const PetscScalar* u = nullptr;
   PetscScalar* cell = nullptr;
   MLSLS_CALL(VecGetArrayRead(local, &u));

@@ -10,7 +10,9 @@
 
 namespace mlsls {
 
-const char* phase_name(Phase phase) { return phase == Phase::liquid ? "liquid" : "gas"; }
+const char* phase_name(Phase phase) {
+  return phase == Phase::liquid ? "liquid" : "gas";
+}
 
 double cell_size(const Parameters& p, int axis) {
   return (p.upper[axis] - p.lower[axis]) / static_cast<double>(p.cells[axis]);
@@ -29,12 +31,12 @@ std::string describe(const std::vector<double>& values) {
 }
 
 // A phase choice: -NAME liquid|gas. (PETSc's option macros need PetscOptionsObject.)
-PetscErrorCode read_phase(PetscOptionItems* PetscOptionsObject, const char* name,
-                          const char* help, Phase& phase) {
+PetscErrorCode read_phase(PetscOptionItems* PetscOptionsObject, const char* name, const char* help,
+                          Phase& phase) {
   PetscFunctionBeginUser;
   PetscInt index = static_cast<PetscInt>(phase);
-  PetscCall(PetscOptionsEList(name, help, nullptr, kPhaseNames, 2, kPhaseNames[index], &index,
-                              nullptr));
+  PetscCall(
+      PetscOptionsEList(name, help, nullptr, kPhaseNames, 2, kPhaseNames[index], &index, nullptr));
   phase = static_cast<Phase>(index);
   PetscFunctionReturn(0);
 }
@@ -57,14 +59,37 @@ void require(bool ok, const std::string& message) {
 
 // Options whose values must be numbers (comma-separated lists for the arrays). Checked
 // before PETSc parses them, so that "-cfl abc" is reported as such and not as a PETSc trace.
-const char* const kNumericOptions[] = {
-    "-dim", "-grid_cells", "-domain_lower", "-domain_upper", "-grid_ghost_width", "-end_time",
-    "-max_steps", "-cfl", "-max_dt", "-gravity", "-liquid_density", "-gas_density",
-    "-surface_tension", "-vortex_period", "-scene_liquid_below", "-scene_boxes",
-    "-scene_box_velocities", "-scene_spheres", "-scene_sphere_velocities", "-scene_bubbles",
-    "-scene_seed", "-scene_radius_min", "-scene_radius_max", "-scene_gap",
-    "-scene_approach_speed", "-output_every", "-checkpoint_every", "-tracking_seed_per_cell",
-    "-tracking_band", "-tracking_mls_radius", "-tracking_remove_radius"};
+const char* const kNumericOptions[] = {"-dim",
+                                       "-grid_cells",
+                                       "-domain_lower",
+                                       "-domain_upper",
+                                       "-grid_ghost_width",
+                                       "-end_time",
+                                       "-max_steps",
+                                       "-cfl",
+                                       "-max_dt",
+                                       "-gravity",
+                                       "-liquid_density",
+                                       "-gas_density",
+                                       "-surface_tension",
+                                       "-vortex_period",
+                                       "-scene_liquid_below",
+                                       "-scene_boxes",
+                                       "-scene_box_velocities",
+                                       "-scene_spheres",
+                                       "-scene_sphere_velocities",
+                                       "-scene_bubbles",
+                                       "-scene_seed",
+                                       "-scene_radius_min",
+                                       "-scene_radius_max",
+                                       "-scene_gap",
+                                       "-scene_approach_speed",
+                                       "-output_every",
+                                       "-checkpoint_every",
+                                       "-tracking_seed_per_cell",
+                                       "-tracking_band",
+                                       "-tracking_mls_radius",
+                                       "-tracking_remove_radius"};
 
 void check_numeric_values() {
   for (const char* name : kNumericOptions) {
@@ -97,20 +122,19 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
   PetscOptionsBegin(comm, nullptr, "mlsls: MLS/level-set particle solver for bubbles and foams",
                     nullptr);
   // Grid and domain.
-  PetscCall(PetscOptionsInt("-dim", "Spatial dimension (2 or 3)", nullptr, p.dim, &p.dim,
-                             nullptr));
+  PetscCall(PetscOptionsInt("-dim", "Spatial dimension (2 or 3)", nullptr, p.dim, &p.dim, nullptr));
   {
     PetscInt count = 3;
     PetscInt cells[3] = {p.cells[0], p.cells[1], p.cells[2]};
     PetscBool set = PETSC_FALSE;
     PetscCall(PetscOptionsIntArray("-grid_cells",
-                                    "Cells per direction nx,ny[,nz] (one value: all directions)",
-                                    nullptr, cells, &count, &set));
+                                   "Cells per direction nx,ny[,nz] (one value: all directions)",
+                                   nullptr, cells, &count, &set));
     if (set) {
-      require(count == 1 || count == p.dim,
-              "-grid_cells: give 1 or " + std::to_string(p.dim) + " values, got " +
-                  std::to_string(count));
-      for (int d = 0; d < 3; ++d) p.cells[d] = cells[count == 1 ? 0 : std::min<PetscInt>(d, count - 1)];
+      require(count == 1 || count == p.dim, "-grid_cells: give 1 or " + std::to_string(p.dim) +
+                                                " values, got " + std::to_string(count));
+      for (int d = 0; d < 3; ++d)
+        p.cells[d] = cells[count == 1 ? 0 : std::min<PetscInt>(d, count - 1)];
     }
     for (int bound = 0; bound < 2; ++bound) {
       std::array<double, 3>& corner = bound ? p.upper : p.lower;
@@ -118,10 +142,9 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
       count = 3;
       set = PETSC_FALSE;
       const char* name = bound ? "-domain_upper" : "-domain_lower";
-      PetscCall(PetscOptionsRealArray(name,
-                                       bound ? "Domain upper corner x,y[,z] (m)"
-                                             : "Domain lower corner x,y[,z] (m)",
-                                       nullptr, values, &count, &set));
+      PetscCall(PetscOptionsRealArray(
+          name, bound ? "Domain upper corner x,y[,z] (m)" : "Domain lower corner x,y[,z] (m)",
+          nullptr, values, &count, &set));
       if (set) {
         require(count == p.dim, std::string(name) + ": give " + std::to_string(p.dim) +
                                     " values, got " + std::to_string(count));
@@ -130,91 +153,96 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
     }
   }
   PetscCall(PetscOptionsInt("-grid_ghost_width",
-                             "Ghost layers of the grid (MacCormack needs 2, MLS stencils 3)",
-                             nullptr, p.ghost_width, &p.ghost_width, nullptr));
+                            "Ghost layers of the grid (MacCormack needs 2, MLS stencils 3)",
+                            nullptr, p.ghost_width, &p.ghost_width, nullptr));
   // Time stepping.
-  PetscCall(PetscOptionsReal("-end_time", "End time (s)", nullptr, p.end_time, &p.end_time,
-                              nullptr));
-  PetscCall(PetscOptionsInt("-max_steps", "Step limit", nullptr, p.max_steps, &p.max_steps,
-                             nullptr));
+  PetscCall(
+      PetscOptionsReal("-end_time", "End time (s)", nullptr, p.end_time, &p.end_time, nullptr));
+  PetscCall(
+      PetscOptionsInt("-max_steps", "Step limit", nullptr, p.max_steps, &p.max_steps, nullptr));
   PetscCall(PetscOptionsReal("-cfl", "Advection CFL number", nullptr, p.cfl, &p.cfl, nullptr));
-  PetscCall(PetscOptionsReal("-max_dt", "Largest time step (s)", nullptr, p.max_dt, &p.max_dt,
-                              nullptr));
+  PetscCall(
+      PetscOptionsReal("-max_dt", "Largest time step (s)", nullptr, p.max_dt, &p.max_dt, nullptr));
   // Physics.
   {
     PetscReal g[3] = {p.gravity[0], p.gravity[1], p.gravity[2]};
     PetscInt count = 3;
     PetscBool set = PETSC_FALSE;
     PetscCall(PetscOptionsRealArray("-gravity", "Gravity vector gx,gy[,gz] (m/s^2)", nullptr, g,
-                                     &count, &set));
+                                    &count, &set));
     if (set) {
-      require(count == p.dim, "-gravity: give " + std::to_string(p.dim) + " values, got " +
-                                  std::to_string(count));
+      require(count == p.dim,
+              "-gravity: give " + std::to_string(p.dim) + " values, got " + std::to_string(count));
       for (int d = 0; d < count; ++d) p.gravity[d] = g[d];
     }
   }
   PetscCall(PetscOptionsReal("-liquid_density", "Density of liquid regions (kg/m^3)", nullptr,
-                              p.liquid_density, &p.liquid_density, nullptr));
+                             p.liquid_density, &p.liquid_density, nullptr));
   PetscCall(PetscOptionsReal("-gas_density", "Density of gas regions (kg/m^3)", nullptr,
-                              p.gas_density, &p.gas_density, nullptr));
+                             p.gas_density, &p.gas_density, nullptr));
   PetscCall(PetscOptionsReal("-surface_tension",
-                              "Liquid-gas surface tension gamma (N/m); a gas-gas film has 2 gamma",
-                              nullptr, p.surface_tension, &p.surface_tension, nullptr));
+                             "Liquid-gas surface tension gamma (N/m); a gas-gas film has 2 gamma",
+                             nullptr, p.surface_tension, &p.surface_tension, nullptr));
   {
     PetscInt index = static_cast<PetscInt>(p.prescribed_velocity);
     PetscCall(PetscOptionsEList("-prescribed_velocity",
-                                 "Analytic velocity in place of the flow solver", nullptr,
-                                 kVelocityNames, 3, kVelocityNames[index], &index, nullptr));
+                                "Analytic velocity in place of the flow solver", nullptr,
+                                kVelocityNames, 3, kVelocityNames[index], &index, nullptr));
     p.prescribed_velocity = static_cast<PrescribedVelocity>(index);
   }
   PetscCall(PetscOptionsReal("-vortex_period", "Single-vortex period T (s)", nullptr,
-                              p.vortex_period, &p.vortex_period, nullptr));
+                             p.vortex_period, &p.vortex_period, nullptr));
   // Scene.
   {
     PetscInt index = static_cast<PetscInt>(s.preset);
     PetscCall(PetscOptionsEList("-scene", "Scene: built-in four bubbles, primitives, random pack",
-                                 nullptr, kSceneNames, 3, kSceneNames[index], &index, nullptr));
+                                nullptr, kSceneNames, 3, kSceneNames[index], &index, nullptr));
     s.preset = static_cast<ScenePreset>(index);
   }
-  PetscCall(read_phase(PetscOptionsObject, "-scene_ambient_phase", "Phase of the ambient region 0", s.ambient_phase));
+  PetscCall(read_phase(PetscOptionsObject, "-scene_ambient_phase", "Phase of the ambient region 0",
+                       s.ambient_phase));
   PetscCall(PetscOptionsReal("-scene_liquid_below",
-                              "Liquid tank below this height along the last axis (m); <0: none",
-                              nullptr, s.liquid_below, &s.liquid_below, nullptr));
-  PetscCall(read_real_list(PetscOptionsObject, "-scene_boxes", "Boxes lo_x,lo_y[,lo_z],hi_x,hi_y[,hi_z],... (m)", s.boxes));
+                             "Liquid tank below this height along the last axis (m); <0: none",
+                             nullptr, s.liquid_below, &s.liquid_below, nullptr));
+  PetscCall(read_real_list(PetscOptionsObject, "-scene_boxes",
+                           "Boxes lo_x,lo_y[,lo_z],hi_x,hi_y[,hi_z],... (m)", s.boxes));
   PetscCall(read_phase(PetscOptionsObject, "-scene_box_phase", "Phase of the boxes", s.box_phase));
   PetscCall(read_real_list(PetscOptionsObject, "-scene_box_velocities",
                            "Initial box velocities vx,vy[,vz],... (m/s)", s.box_velocities));
-  PetscCall(read_real_list(PetscOptionsObject, "-scene_spheres", "Spheres x,y[,z],r,... (m)", s.spheres));
-  PetscCall(read_phase(PetscOptionsObject, "-scene_sphere_phase", "Phase of the spheres", s.sphere_phase));
-  PetscCall(read_real_list(PetscOptionsObject, "-scene_sphere_velocities", "Initial sphere velocities vx,vy[,vz],... (m/s)",
-                 s.sphere_velocities));
+  PetscCall(
+      read_real_list(PetscOptionsObject, "-scene_spheres", "Spheres x,y[,z],r,... (m)", s.spheres));
+  PetscCall(read_phase(PetscOptionsObject, "-scene_sphere_phase", "Phase of the spheres",
+                       s.sphere_phase));
+  PetscCall(read_real_list(PetscOptionsObject, "-scene_sphere_velocities",
+                           "Initial sphere velocities vx,vy[,vz],... (m/s)", s.sphere_velocities));
   {
     char path[PETSC_MAX_PATH_LEN] = "";
     PetscBool set = PETSC_FALSE;
     PetscCall(PetscOptionsString("-scene_sphere_file",
-                                  "CSV of spheres: x,y[,z],r[,phase[,vx,vy[,vz]]] per line",
-                                  nullptr, path, path, sizeof(path), &set));
+                                 "CSV of spheres: x,y[,z],r[,phase[,vx,vy[,vz]]] per line", nullptr,
+                                 path, path, sizeof(path), &set));
     if (set) s.sphere_file = path;
   }
   PetscCall(PetscOptionsHasName(nullptr, nullptr, "-scene_bubbles", &pack_option_set));
-  if (!pack_option_set) PetscCall(PetscOptionsHasName(nullptr, nullptr, "-scene_seed", &pack_option_set));
+  if (!pack_option_set)
+    PetscCall(PetscOptionsHasName(nullptr, nullptr, "-scene_seed", &pack_option_set));
   if (!pack_option_set)
     PetscCall(PetscOptionsHasName(nullptr, nullptr, "-scene_radius_min", &pack_option_set));
   if (!pack_option_set)
     PetscCall(PetscOptionsHasName(nullptr, nullptr, "-scene_radius_max", &pack_option_set));
-  PetscCall(PetscOptionsInt("-scene_bubbles", "random_pack: number of bubbles", nullptr,
-                             s.bubbles, &s.bubbles, nullptr));
+  PetscCall(PetscOptionsInt("-scene_bubbles", "random_pack: number of bubbles", nullptr, s.bubbles,
+                            &s.bubbles, nullptr));
   PetscCall(PetscOptionsInt("-scene_seed", "random_pack: random seed", nullptr, s.seed, &s.seed,
-                             nullptr));
+                            nullptr));
   PetscCall(PetscOptionsReal("-scene_radius_min", "random_pack: smallest radius (m)", nullptr,
-                              s.radius_min, &s.radius_min, nullptr));
+                             s.radius_min, &s.radius_min, nullptr));
   PetscCall(PetscOptionsReal("-scene_radius_max", "random_pack: largest radius (m)", nullptr,
-                              s.radius_max, &s.radius_max, nullptr));
+                             s.radius_max, &s.radius_max, nullptr));
   PetscCall(PetscOptionsReal("-scene_gap", "random_pack: least gap between bubbles (cells)",
-                              nullptr, s.gap, &s.gap, nullptr));
+                             nullptr, s.gap, &s.gap, nullptr));
   PetscCall(PetscOptionsReal("-scene_approach_speed",
-                              "four_bubbles: initial speed toward the centre (m/s)", nullptr,
-                              s.approach_speed, &s.approach_speed, nullptr));
+                             "four_bubbles: initial speed toward the centre (m/s)", nullptr,
+                             s.approach_speed, &s.approach_speed, nullptr));
   // Interface tracking.
   {
     TrackingParameters& t = p.tracking;
@@ -241,19 +269,17 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
   {
     char path[PETSC_MAX_PATH_LEN] = "";
     PetscBool set = PETSC_FALSE;
-    PetscCall(PetscOptionsString("-output_dir",
-                                  "Output directory (default output/<scene>_<dim>d)", nullptr,
-                                  path, path, sizeof(path), &set));
+    PetscCall(PetscOptionsString("-output_dir", "Output directory (default output/<scene>_<dim>d)",
+                                 nullptr, path, path, sizeof(path), &set));
     if (set) output_dir_option = path;
     PetscCall(PetscOptionsInt("-output_every", "Steps between field outputs (0: first and last)",
-                               nullptr, p.output_every, &p.output_every, nullptr));
-    PetscCall(PetscOptionsInt("-checkpoint_every",
-                               "Steps between checkpoints (0: only at the end)", nullptr,
-                               p.checkpoint_every, &p.checkpoint_every, nullptr));
+                              nullptr, p.output_every, &p.output_every, nullptr));
+    PetscCall(PetscOptionsInt("-checkpoint_every", "Steps between checkpoints (0: only at the end)",
+                              nullptr, p.checkpoint_every, &p.checkpoint_every, nullptr));
     path[0] = '\0';
     set = PETSC_FALSE;
     PetscCall(PetscOptionsString("-restart", "Checkpoint file to continue from", nullptr, path,
-                                  path, sizeof(path), &set));
+                                 path, sizeof(path), &set));
     if (set) p.restart_file = path;
   }
   PetscOptionsEnd();
@@ -271,14 +297,13 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   PetscBool pack_option_set = PETSC_FALSE;
   MLSLS_CALL(process_options(comm, p, output_dir_option, pack_option_set));
 
-
   if (help) return false;
 
   // Range checks: each names its option.
   require(p.dim == 2 || p.dim == 3, "-dim: must be 2 or 3, got " + std::to_string(p.dim));
   for (int d = 0; d < p.dim; ++d) {
-    require(p.cells[d] >= 4, "-grid_cells: need at least 4 cells per direction, got " +
-                                 std::to_string(p.cells[d]));
+    require(p.cells[d] >= 4,
+            "-grid_cells: need at least 4 cells per direction, got " + std::to_string(p.cells[d]));
     require(p.upper[d] > p.lower[d],
             "-domain_lower/-domain_upper: upper corner must exceed lower corner in direction " +
                 std::to_string(d));
@@ -292,9 +317,8 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   const double h = cell_size(p, 0);
   for (int d = 1; d < p.dim; ++d)
     require(std::fabs(cell_size(p, d) - h) <= 1e-10 * h,
-            "-grid_cells/-domain_*: cells must be cubes (h = " + std::to_string(h) +
-                " in x but " + std::to_string(cell_size(p, d)) + " in direction " +
-                std::to_string(d) + ")");
+            "-grid_cells/-domain_*: cells must be cubes (h = " + std::to_string(h) + " in x but " +
+                std::to_string(cell_size(p, d)) + " in direction " + std::to_string(d) + ")");
   require(p.ghost_width >= 2 && p.ghost_width <= 8,
           "-grid_ghost_width: must be 2..8, got " + std::to_string(p.ghost_width));
   require(p.end_time > 0, "-end_time: must be positive");
@@ -316,8 +340,8 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
           "-scene_box_velocities: need dim values for each of the " +
               std::to_string(s.boxes.size() / (2 * p.dim)) + " boxes");
   require(s.spheres.size() % (p.dim + 1) == 0,
-          "-scene_spheres: need dim+1 = " + std::to_string(p.dim + 1) +
-              " values per sphere, got " + std::to_string(s.spheres.size()));
+          "-scene_spheres: need dim+1 = " + std::to_string(p.dim + 1) + " values per sphere, got " +
+              std::to_string(s.spheres.size()));
   require(s.sphere_velocities.empty() ||
               s.sphere_velocities.size() == s.spheres.size() / (p.dim + 1) * p.dim,
           "-scene_sphere_velocities: need dim values for each of the " +
@@ -364,8 +388,8 @@ void require_no_unused_options() {
   const PetscInt unused_count = count;
   MLSLS_CALL(PetscOptionsLeftRestore(nullptr, &count, &names, &values));
   if (unused_count > 0)
-    throw InputError("unknown or unused option" + std::string(unused_count > 1 ? "s " : " ") + unused +
-                     " (see -help)");
+    throw InputError("unknown or unused option" + std::string(unused_count > 1 ? "s " : " ") +
+                     unused + " (see -help)");
 }
 
 }  // namespace mlsls

@@ -42,7 +42,10 @@ void set_prescribed_velocity(const Grid& grid, const Parameters& p, double time,
   const double h = grid.h();
   PetscInt s[3] = {0, 0, 0}, m[3] = {1, 1, 1};
   MLSLS_CALL(DMDAGetCorners(grid.face_dm(), &s[0], &s[1], &s[2], &m[0], &m[1], &m[2]));
-  if (dim == 2) { s[2] = 0; m[2] = 1; }
+  if (dim == 2) {
+    s[2] = 0;
+    m[2] = 1;
+  }
   PetscScalar* a = nullptr;
   MLSLS_CALL(VecGetArray(u, &a));
   PetscInt local = 0;

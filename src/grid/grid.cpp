@@ -26,8 +26,8 @@ Grid::Grid(MPI_Comm comm, const Parameters& p)
   auto create_cells = [&](PetscInt width, const PetscInt* lx, const PetscInt* ly,
                           const PetscInt* lz, PetscInt m, PetscInt n, PetscInt q, DM* dm) {
     if (dim_ == 2) {
-      MLSLS_CALL(DMDACreate2d(comm, ghosted, ghosted, DMDA_STENCIL_BOX, cells_[0], cells_[1], m,
-                              n, 1, width, lx, ly, dm));
+      MLSLS_CALL(DMDACreate2d(comm, ghosted, ghosted, DMDA_STENCIL_BOX, cells_[0], cells_[1], m, n,
+                              1, width, lx, ly, dm));
     } else {
       MLSLS_CALL(DMDACreate3d(comm, ghosted, ghosted, ghosted, DMDA_STENCIL_BOX, cells_[0],
                               cells_[1], cells_[2], m, n, q, 1, width, lx, ly, lz, dm));
@@ -101,10 +101,10 @@ DM Grid::create_aligned_dm(PetscInt dof, bool faces) const {
                             cells_[1] + extra, ranks_[0], ranks_[1], dof, ghost_width_,
                             ranges[0].data(), ranges[1].data(), &dm));
   } else {
-    MLSLS_CALL(DMDACreate3d(comm_, ghosted, ghosted, ghosted, DMDA_STENCIL_BOX,
-                            cells_[0] + extra, cells_[1] + extra, cells_[2] + extra, ranks_[0],
-                            ranks_[1], ranks_[2], dof, ghost_width_, ranges[0].data(),
-                            ranges[1].data(), ranges[2].data(), &dm));
+    MLSLS_CALL(DMDACreate3d(comm_, ghosted, ghosted, ghosted, DMDA_STENCIL_BOX, cells_[0] + extra,
+                            cells_[1] + extra, cells_[2] + extra, ranks_[0], ranks_[1], ranks_[2],
+                            dof, ghost_width_, ranges[0].data(), ranges[1].data(), ranges[2].data(),
+                            &dm));
   }
   MLSLS_CALL(DMSetUp(dm));
   return dm;

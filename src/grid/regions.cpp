@@ -77,10 +77,19 @@ std::vector<double> RegionTable::pack() const {
   std::vector<double> values;
   values.reserve(rows_.size() * kFieldsPerRegion);
   for (const Region& row : rows_) {
-    const double fields[kFieldsPerRegion] = {
-        static_cast<double>(row.id), static_cast<double>(row.phase), row.density,
-        row.target_volume, row.volume, row.centroid[0], row.centroid[1], row.centroid[2],
-        row.velocity[0], row.velocity[1], row.velocity[2], row.divergence_control, 0.0};
+    const double fields[kFieldsPerRegion] = {static_cast<double>(row.id),
+                                             static_cast<double>(row.phase),
+                                             row.density,
+                                             row.target_volume,
+                                             row.volume,
+                                             row.centroid[0],
+                                             row.centroid[1],
+                                             row.centroid[2],
+                                             row.velocity[0],
+                                             row.velocity[1],
+                                             row.velocity[2],
+                                             row.divergence_control,
+                                             0.0};
     values.insert(values.end(), fields, fields + kFieldsPerRegion);
   }
   return values;

@@ -76,7 +76,8 @@ void write_particles(MPI_Comm comm, PetscViewer viewer, const Particles& particl
 }
 
 // Every rank reads all rows and keeps those in its cells.
-void read_particles(MPI_Comm comm, PetscViewer viewer, const ParticleExchange& exchange, Particles& particles) {
+void read_particles(MPI_Comm comm, PetscViewer viewer, const ParticleExchange& exchange,
+                    Particles& particles) {
   hid_t file = -1;
   MLSLS_CALL(PetscViewerHDF5GetFileId(viewer, &file));
   size_t count = 0;
@@ -114,10 +115,10 @@ void write_checkpoint(const Grid& grid, const std::string& dir, const Checkpoint
   }
   for (int d = 0; d < 3; ++d) {
     const double lower = grid.lower()[d], upper = grid.upper()[d];
-    MLSLS_CALL(PetscViewerHDF5WriteAttribute(viewer, "/", (std::string("lower_") + "xyz"[d]).c_str(),
-                                             PETSC_DOUBLE, &lower));
-    MLSLS_CALL(PetscViewerHDF5WriteAttribute(viewer, "/", (std::string("upper_") + "xyz"[d]).c_str(),
-                                             PETSC_DOUBLE, &upper));
+    MLSLS_CALL(PetscViewerHDF5WriteAttribute(
+        viewer, "/", (std::string("lower_") + "xyz"[d]).c_str(), PETSC_DOUBLE, &lower));
+    MLSLS_CALL(PetscViewerHDF5WriteAttribute(
+        viewer, "/", (std::string("upper_") + "xyz"[d]).c_str(), PETSC_DOUBLE, &upper));
   }
   const PetscInt tracking = state.particles ? 1 : 0;
   MLSLS_CALL(PetscViewerHDF5WriteAttribute(viewer, "/", "tracking", PETSC_INT, &tracking));
@@ -161,8 +162,8 @@ void read_checkpoint(const Grid& grid, const std::string& path, CheckpointState&
     for (int bound = 0; bound < 2; ++bound) {
       const std::string name = std::string(bound ? "upper_" : "lower_") + "xyz"[d];
       double value = 0.0;
-      MLSLS_CALL(PetscViewerHDF5ReadAttribute(viewer, "/", name.c_str(), PETSC_DOUBLE, nullptr,
-                                              &value));
+      MLSLS_CALL(
+          PetscViewerHDF5ReadAttribute(viewer, "/", name.c_str(), PETSC_DOUBLE, nullptr, &value));
       const double here = bound ? grid.upper()[d] : grid.lower()[d];
       if (std::fabs(value - here) > 1e-12 * (1.0 + std::fabs(here)))
         mismatch += " domain " + name + " " + std::to_string(value);

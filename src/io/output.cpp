@@ -4,13 +4,13 @@
 #include <hdf5.h>
 #include <petscviewerhdf5.h>
 
+#include <sys/stat.h>
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
-#include <sys/stat.h>
 
 #include "mlsls/core/error.hpp"
 
@@ -82,7 +82,9 @@ void commit_file(MPI_Comm comm, const std::string& from, const std::string& to) 
 
 // --- Fields ----------------------------------------------------------------------------------
 
-std::string FieldWriter::file_name(PetscInt step) { return step_file("fields", step); }
+std::string FieldWriter::file_name(PetscInt step) {
+  return step_file("fields", step);
+}
 
 void FieldWriter::write(PetscInt step, double time, const std::vector<Vec>& scalars,
                         const std::vector<Vec>& vectors) {
@@ -130,28 +132,34 @@ void FieldWriter::write_xdmf(const std::vector<std::string>& scalar_names,
   spacing << h << " " << h << " " << h;
   std::ostringstream x;
   x.precision(17);
-  x << kXdmfHeader << "  <Grid Name=\"fields\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  x << kXdmfHeader
+    << "  <Grid Name=\"fields\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const OutputRecord& record : history_) {
     const std::string file = file_name(record.step);
     x << "   <Grid Name=\"step_" << record.step << "\" GridType=\"Uniform\">\n"
       << "    <Time Value=\"" << record.time << "\"/>\n"
-      << "    <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << nodes.str()
-      << "\"/>\n"
+      << "    <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << nodes.str() << "\"/>\n"
       << "    <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
       << "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" "
-         "Format=\"XML\">" << origin.str() << "</DataItem>\n"
+         "Format=\"XML\">"
+      << origin.str() << "</DataItem>\n"
       << "     <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" "
-         "Format=\"XML\">" << spacing.str() << "</DataItem>\n"
+         "Format=\"XML\">"
+      << spacing.str() << "</DataItem>\n"
       << "    </Geometry>\n";
     for (const std::string& name : scalar_names)
       x << "    <Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
-        << "     <DataItem Dimensions=\"" << cells.str() << "\" NumberType=\"Float\" "
-           "Precision=\"8\" Format=\"HDF\">" << file << ":/" << name << "</DataItem>\n"
+        << "     <DataItem Dimensions=\"" << cells.str()
+        << "\" NumberType=\"Float\" "
+           "Precision=\"8\" Format=\"HDF\">"
+        << file << ":/" << name << "</DataItem>\n"
         << "    </Attribute>\n";
     for (const std::string& name : vector_names)
       x << "    <Attribute Name=\"" << name << "\" AttributeType=\"Vector\" Center=\"Cell\">\n"
-        << "     <DataItem Dimensions=\"" << cells.str() << " 3\" NumberType=\"Float\" "
-           "Precision=\"8\" Format=\"HDF\">" << file << ":/" << name << "</DataItem>\n"
+        << "     <DataItem Dimensions=\"" << cells.str()
+        << " 3\" NumberType=\"Float\" "
+           "Precision=\"8\" Format=\"HDF\">"
+        << file << ":/" << name << "</DataItem>\n"
         << "    </Attribute>\n";
     x << "   </Grid>\n";
   }
@@ -184,9 +192,8 @@ bool write_rows(hid_t file, MPI_Comm comm, const char* name, hid_t type, const v
   const hid_t transfer = H5Pcreate(H5P_DATASET_XFER);
   H5Pset_dxpl_mpio(transfer, H5FD_MPIO_COLLECTIVE);
   // An empty dataset is created but not written (HDF5 rejects a zero-size collective write).
-  const bool ok = dataset >= 0 &&
-                  (total == 0 ||
-                   H5Dwrite(dataset, type, memory_space, file_space, transfer, data) >= 0);
+  const bool ok = dataset >= 0 && (total == 0 || H5Dwrite(dataset, type, memory_space, file_space,
+                                                          transfer, data) >= 0);
   H5Pclose(transfer);
   H5Sclose(memory_space);
   H5Sclose(file_space);
@@ -237,14 +244,17 @@ std::vector<double> read_all_rows(hid_t file, const char* name, hid_t type, size
   const int ndims = H5Sget_simple_extent_ndims(space);
   std::vector<double> values(rows * (ndims > 1 ? dims[1] : 1));
   bool ok = true;
-  if (!values.empty()) ok = H5Dread(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) >= 0;
+  if (!values.empty())
+    ok = H5Dread(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) >= 0;
   H5Sclose(space);
   H5Dclose(dataset);
   if (!ok) throw InputError(std::string("checkpoint: cannot read '") + name + "'");
   return values;
 }
 
-std::string ParticleWriter::file_name(PetscInt step) { return step_file("particles", step); }
+std::string ParticleWriter::file_name(PetscInt step) {
+  return step_file("particles", step);
+}
 
 void ParticleWriter::write(PetscInt step, double time, const ParticleArrays& particles) {
   const std::string final_path = dir_ + "/" + file_name(step);
@@ -261,9 +271,10 @@ void ParticleWriter::write(PetscInt step, double time, const ParticleArrays& par
   const hid_t file = H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access);
   H5Pclose(access);
   if (file < 0) throw RunError("cannot create '" + temporary + "'");
-  bool ok = write_rows(file, comm_, "position", H5T_NATIVE_DOUBLE, particles.position.data(),
-                       local, 3);
-  ok = write_rows(file, comm_, "normal", H5T_NATIVE_DOUBLE, particles.normal.data(), local, 3) && ok;
+  bool ok =
+      write_rows(file, comm_, "position", H5T_NATIVE_DOUBLE, particles.position.data(), local, 3);
+  ok =
+      write_rows(file, comm_, "normal", H5T_NATIVE_DOUBLE, particles.normal.data(), local, 3) && ok;
   ok = write_rows(file, comm_, "region", H5T_NATIVE_INT, particles.region.data(), local, 1) && ok;
   ok = H5Fclose(file) >= 0 && ok;
   int all_ok = ok ? 1 : 0;
@@ -288,16 +299,22 @@ void ParticleWriter::write_xdmf() const {
       << "    <Time Value=\"" << record.time << "\"/>\n"
       << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
       << "    <Geometry GeometryType=\"XYZ\">\n"
-      << "     <DataItem Dimensions=\"" << n << " 3\" NumberType=\"Float\" Precision=\"8\" "
-         "Format=\"HDF\">" << file << ":/position</DataItem>\n"
+      << "     <DataItem Dimensions=\"" << n
+      << " 3\" NumberType=\"Float\" Precision=\"8\" "
+         "Format=\"HDF\">"
+      << file << ":/position</DataItem>\n"
       << "    </Geometry>\n"
       << "    <Attribute Name=\"normal\" AttributeType=\"Vector\" Center=\"Node\">\n"
-      << "     <DataItem Dimensions=\"" << n << " 3\" NumberType=\"Float\" Precision=\"8\" "
-         "Format=\"HDF\">" << file << ":/normal</DataItem>\n"
+      << "     <DataItem Dimensions=\"" << n
+      << " 3\" NumberType=\"Float\" Precision=\"8\" "
+         "Format=\"HDF\">"
+      << file << ":/normal</DataItem>\n"
       << "    </Attribute>\n"
       << "    <Attribute Name=\"region\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-      << "     <DataItem Dimensions=\"" << n << "\" NumberType=\"Int\" Precision=\"4\" "
-         "Format=\"HDF\">" << file << ":/region</DataItem>\n"
+      << "     <DataItem Dimensions=\"" << n
+      << "\" NumberType=\"Int\" Precision=\"4\" "
+         "Format=\"HDF\">"
+      << file << ":/region</DataItem>\n"
       << "    </Attribute>\n"
       << "   </Grid>\n";
   }
@@ -339,8 +356,8 @@ void RegionCsv::append(PetscInt step, double time, const RegionTable& regions) {
   for (const Region& r : regions.rows())
     rows << step << "," << time << "," << r.id << "," << phase_name(r.phase) << "," << r.volume
          << "," << r.target_volume << "," << r.centroid[0] << "," << r.centroid[1] << ","
-         << r.centroid[2] << "," << r.velocity[0] << "," << r.velocity[1] << ","
-         << r.velocity[2] << "\n";
+         << r.centroid[2] << "," << r.velocity[0] << "," << r.velocity[1] << "," << r.velocity[2]
+         << "\n";
   std::FILE* file = std::fopen(path_.c_str(), "a");
   if (!file) throw RunError("cannot append to '" + path_ + "': " + std::strerror(errno));
   const std::string text = rows.str();

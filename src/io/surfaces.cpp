@@ -14,8 +14,8 @@
 #include <utility>
 
 #include "mlsls/core/error.hpp"
-#include "mlsls/io/output.hpp"
 #include "mlsls/grid/level_set_slots.hpp"
+#include "mlsls/io/output.hpp"
 
 namespace mlsls {
 
@@ -49,12 +49,18 @@ struct EdgeKeyHash {
   }
 };
 
-Point minus(const Point& a, const Point& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Point minus(const Point& a, const Point& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
 Point cross(const Point& a, const Point& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
-double dot(const Point& a, const Point& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double norm(const Point& a) { return std::sqrt(dot(a, a)); }
+double dot(const Point& a, const Point& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+double norm(const Point& a) {
+  return std::sqrt(dot(a, a));
+}
 
 // Appends vertices and elements to a SurfaceMesh, sharing vertices between the elements of
 // this rank.
@@ -105,8 +111,8 @@ void contour_square(SurfaceBuilder& builder, int region, const Node* c, double h
   // Pairs of edges joined by a segment; -1 ends the list. The saddles (5, 10) are resolved
   // below by the mean of the corners (the bilinear value at the square's centre).
   static const int kTable[16][4] = {
-      {-1, -1, -1, -1}, {3, 0, -1, -1}, {0, 1, -1, -1},   {3, 1, -1, -1},
-      {1, 2, -1, -1},   {-1, -1, -1, -1}, {0, 2, -1, -1}, {3, 2, -1, -1},
+      {-1, -1, -1, -1}, {3, 0, -1, -1},   {0, 1, -1, -1},   {3, 1, -1, -1},
+      {1, 2, -1, -1},   {-1, -1, -1, -1}, {0, 2, -1, -1},   {3, 2, -1, -1},
       {2, 3, -1, -1},   {0, 2, -1, -1},   {-1, -1, -1, -1}, {1, 2, -1, -1},
       {1, 3, -1, -1},   {0, 1, -1, -1},   {3, 0, -1, -1},   {-1, -1, -1, -1}};
   const int* edges = kTable[mask];
@@ -134,8 +140,8 @@ void contour_square(SurfaceBuilder& builder, int region, const Node* c, double h
 
 // Orients triangle (a, b, c) of a tetrahedron's zero plane so that its normal points from an
 // inside node to an outside one: the plane separates them, so the sign test is exact.
-void add_oriented_triangle(SurfaceBuilder& builder, int region, int a, int b, int c,
-                           const Node& in, const Node& out) {
+void add_oriented_triangle(SurfaceBuilder& builder, int region, int a, int b, int c, const Node& in,
+                           const Node& out) {
   const Point pa = builder.position(a);
   const Point normal = cross(minus(builder.position(b), pa), minus(builder.position(c), pa));
   if (dot(normal, minus(out.x, in.x)) < 0.0) std::swap(b, c);
@@ -146,8 +152,10 @@ void add_oriented_triangle(SurfaceBuilder& builder, int region, int a, int b, in
 void contour_tetrahedron(SurfaceBuilder& builder, int region, const Node* (&t)[4]) {
   int inside[4], outside[4], n_in = 0, n_out = 0;
   for (int n = 0; n < 4; ++n) {
-    if (t[n]->inside()) inside[n_in++] = n;
-    else outside[n_out++] = n;
+    if (t[n]->inside())
+      inside[n_in++] = n;
+    else
+      outside[n_out++] = n;
   }
   if (n_in == 0 || n_out == 0) return;
   const Node& in = *t[inside[0]];
@@ -209,8 +217,8 @@ SurfaceMesh extract_region_surfaces(const Grid& grid, DM slot_dm, Vec slots_loca
                                     const std::vector<int>& region_phase) {
   const int dim = grid.dim();
   PetscInt dm_dim = 0, global[3] = {1, 1, 1}, dof = 0, width = 0;
-  MLSLS_CALL(DMDAGetInfo(slot_dm, &dm_dim, &global[0], &global[1], &global[2], nullptr,
-                         nullptr, nullptr, &dof, &width, nullptr, nullptr, nullptr, nullptr));
+  MLSLS_CALL(DMDAGetInfo(slot_dm, &dm_dim, &global[0], &global[1], &global[2], nullptr, nullptr,
+                         nullptr, &dof, &width, nullptr, nullptr, nullptr, nullptr));
   const auto& cells = grid.cells();
   if (dm_dim != dim || dof != kSlotDofs || global[0] != cells[0] || global[1] != cells[1] ||
       (dim == 3 && global[2] != cells[2]))
@@ -386,8 +394,8 @@ void SurfaceWriter::write(PetscInt step, double time, const SurfaceMesh& mesh) {
   };
   write_dataset("vertices", H5T_NATIVE_DOUBLE, mesh.vertices.data(), 3, offset[0], local[0],
                 total[0]);
-  write_dataset("connectivity", H5T_NATIVE_LLONG, connectivity.data(), columns, offset[1],
-                local[1], total[1]);
+  write_dataset("connectivity", H5T_NATIVE_LLONG, connectivity.data(), columns, offset[1], local[1],
+                total[1]);
   write_dataset("region", H5T_NATIVE_INT, mesh.region.data(), 1, offset[1], local[1], total[1]);
   write_dataset("phase", H5T_NATIVE_INT, mesh.phase.data(), 1, offset[1], local[1], total[1]);
   {  // The time, as fields_<step>.h5 carries it (same value on every rank).
@@ -415,7 +423,8 @@ void SurfaceWriter::restore_history(const std::vector<OutputRecord>& steps, int 
     const std::string path = dir_ + "/" + file_name(r.step);
     const long long vertices = dataset_rows(comm_, path, "vertices");
     const long long elements = dataset_rows(comm_, path, "region");
-    if (vertices >= 0 && elements >= 0) history_.push_back({r.step, r.time, vertices, elements, dim});
+    if (vertices >= 0 && elements >= 0)
+      history_.push_back({r.step, r.time, vertices, elements, dim});
   }
 }
 
@@ -441,7 +450,8 @@ void SurfaceWriter::write_xdmf() const {
       x << "    <Grid Name=\"surfaces\" GridType=\"Uniform\">\n";
       if (record.dim == 2)
         x << "     <Topology TopologyType=\"Polyline\" NodesPerElement=\"2\" "
-             "NumberOfElements=\"" << m << "\">\n";
+             "NumberOfElements=\""
+          << m << "\">\n";
       else
         x << "     <Topology TopologyType=\"Triangle\" NumberOfElements=\"" << m << "\">\n";
       x << "      <DataItem Dimensions=\"" << m << " " << per_element
@@ -449,14 +459,17 @@ void SurfaceWriter::write_xdmf() const {
         << ":/connectivity</DataItem>\n"
         << "     </Topology>\n"
         << "     <Geometry GeometryType=\"XYZ\">\n"
-        << "      <DataItem Dimensions=\"" << n << " 3\" NumberType=\"Float\" Precision=\"8\" "
-           "Format=\"HDF\">" << file << ":/vertices</DataItem>\n"
+        << "      <DataItem Dimensions=\"" << n
+        << " 3\" NumberType=\"Float\" Precision=\"8\" "
+           "Format=\"HDF\">"
+        << file << ":/vertices</DataItem>\n"
         << "     </Geometry>\n";
       for (const char* name : {"region", "phase"})
-        x << "     <Attribute Name=\"" << name
-          << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
-          << "      <DataItem Dimensions=\"" << m << "\" NumberType=\"Int\" Precision=\"4\" "
-             "Format=\"HDF\">" << file << ":/" << name << "</DataItem>\n"
+        x << "     <Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+          << "      <DataItem Dimensions=\"" << m
+          << "\" NumberType=\"Int\" Precision=\"4\" "
+             "Format=\"HDF\">"
+          << file << ":/" << name << "</DataItem>\n"
           << "     </Attribute>\n";
       x << "    </Grid>\n";
     }

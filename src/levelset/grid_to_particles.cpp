@@ -6,8 +6,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "mlsls/levelset/tracking.hpp"
 #include "mlsls/levelset/region_surfaces.hpp"
+#include "mlsls/levelset/tracking.hpp"
 #include "mlsls/mls/cell_list.hpp"
 
 namespace mlsls {
@@ -18,7 +18,8 @@ std::int64_t owned_cell_of(const Grid& grid, const Particles& particles, size_t 
   const CellRange& r = grid.owned();
   PetscInt c[3] = {0, 0, 0};
   for (int d = 0; d < grid.dim(); ++d) {
-    c[d] = static_cast<PetscInt>(std::floor((particles.position[d][p] - grid.lower()[d]) / grid.h()));
+    c[d] =
+        static_cast<PetscInt>(std::floor((particles.position[d][p] - grid.lower()[d]) / grid.h()));
     c[d] = std::clamp(c[d], r.begin[d], r.end[d] - 1);
   }
   return ((c[2] - r.begin[2]) * (r.end[1] - r.begin[1]) + (c[1] - r.begin[1])) *
@@ -81,9 +82,8 @@ long long remove_crowded(const Grid& grid, const TrackingParameters& t, Particle
       for (int m = 0; m < std::min<int>(found, static_cast<int>(neighbours.size())); ++m) {
         const size_t b = static_cast<size_t>(neighbours[m]);
         if (b == a) continue;
-        const bool denser = density[a] != density[b]
-                                ? density[a] > density[b]
-                                : sorted.id[begin + a] > sorted.id[begin + b];
+        const bool denser = density[a] != density[b] ? density[a] > density[b]
+                                                     : sorted.id[begin + a] > sorted.id[begin + b];
         if (denser) {
           keep[original] = 0;
           ++removed;
@@ -112,8 +112,8 @@ bool near_closest(const RegionSurfaces& surfaces, int region, int closest, const
 
 }  // namespace
 
-TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t,
-                                const SlotView& view, std::int64_t step, int region_count,
+TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, const SlotView& view,
+                                std::int64_t step, int region_count,
                                 const ParticleExchange& exchange, Particles& particles) {
   TrackingStats stats;
   particles.resize(particles.owned);
@@ -128,7 +128,8 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t,
   for (size_t p = 0; p < particles.owned; ++p) {
     double x[3] = {particles.position[0][p], particles.position[1][p], particles.position[2][p]};
     double phi = 0.0, g[3] = {0, 0, 0};
-    if (particles.region[p] < 0 || !interpolate_regional_phi(view, particles.region[p], x, &phi, g)) {
+    if (particles.region[p] < 0 ||
+        !interpolate_regional_phi(view, particles.region[p], x, &phi, g)) {
       keep[p] = 0;  // the particle left its region's band: the region no longer claims it
       ++stats.lost;
       continue;
@@ -161,7 +162,8 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t,
   for (PetscInt k = r.begin[2]; k < r.end[2]; ++k)
     for (PetscInt j = r.begin[1]; j < r.end[1]; ++j)
       for (PetscInt i = r.begin[0]; i < r.end[0]; ++i, ++local) {
-        const double* cell = view.cell(static_cast<int>(i), static_cast<int>(j), static_cast<int>(k));
+        const double* cell =
+            view.cell(static_cast<int>(i), static_cast<int>(j), static_cast<int>(k));
         for (int s = 0; s < kMaxSlots; ++s) {
           // Paper: cells with |phi_i| < h; we take those the interface actually crosses, since
           // a cell near but off the interface never holds particles and would be refilled
@@ -190,7 +192,7 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t,
               const mls::SurfaceSample<2> sample = surfaces.query<2>(region, {{x[0], x[1]}});
               ok = mls::has_surface_geometry(sample.status) &&
                    near_closest(surfaces, region, sample.closest_particle, sample.foot.component,
-                               grid.dim(), h);
+                                grid.dim(), h);
               for (int d = 0; d < 2 && ok; ++d) {
                 foot[d] = sample.foot[d];
                 n[d] = sample.normal[d];
@@ -199,7 +201,7 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t,
               const mls::SurfaceSample<3> sample = surfaces.query<3>(region, {{x[0], x[1], x[2]}});
               ok = mls::has_surface_geometry(sample.status) &&
                    near_closest(surfaces, region, sample.closest_particle, sample.foot.component,
-                               grid.dim(), h);
+                                grid.dim(), h);
               for (int d = 0; d < 3 && ok; ++d) {
                 foot[d] = sample.foot[d];
                 n[d] = sample.normal[d];

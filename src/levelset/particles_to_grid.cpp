@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "mlsls/core/error.hpp"
-#include "mlsls/levelset/tracking.hpp"
 #include "mlsls/levelset/region_surfaces.hpp"
+#include "mlsls/levelset/tracking.hpp"
 
 namespace mlsls {
 
@@ -56,8 +56,8 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
       for (int dj = -reach; dj <= reach; ++dj)
         for (int di = -reach; di <= reach; ++di) {
           const PetscInt i = c[0] + di, j = c[1] + dj, k = c[2] + dk;
-          if (i < owned.begin[0] || i >= owned.end[0] || j < owned.begin[1] ||
-              j >= owned.end[1] || k < owned.begin[2] || k >= owned.end[2])
+          if (i < owned.begin[0] || i >= owned.end[0] || j < owned.begin[1] || j >= owned.end[1] ||
+              k < owned.begin[2] || k >= owned.end[2])
             continue;
           band.push_back(key(i, j, k));
         }
@@ -85,9 +85,8 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
 
 }  // namespace
 
-TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t,
-                                Particles& particles, int region_count,
-                                RegionalLevelSets& level_sets, Vec chi, Vec phi) {
+TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, Particles& particles,
+                                int region_count, RegionalLevelSets& level_sets, Vec chi, Vec phi) {
   TrackingStats stats;
   // A canonical order (region, id) makes every fit independent of the rank count.
   const RegionSurfaces surfaces(grid, t, particles, region_count);
@@ -115,7 +114,10 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t,
   MLSLS_CALL(VecGetArrayRead(previous_chi, &old_chi));
   PetscInt gs[3] = {0, 0, 0}, gm[3] = {1, 1, 1};
   MLSLS_CALL(DMDAGetGhostCorners(grid.cell_dm(), &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]));
-  if (grid.dim() == 2) { gs[2] = 0; gm[2] = 1; }
+  if (grid.dim() == 2) {
+    gs[2] = 0;
+    gm[2] = 1;
+  }
   const CellRange& owned = grid.owned();
   auto neighbour_was = [&](PetscInt c, double region) {
     const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];

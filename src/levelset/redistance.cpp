@@ -59,9 +59,9 @@ inline double godunov_update(double a0, double a1, double a2, int dim, double h)
 // The ghosted local box and the owned box of this rank, for flat indexing of local arrays.
 struct Boxes {
   int dim;
-  PetscInt cells[3];               // global cells per direction
+  PetscInt cells[3];  // global cells per direction
   PetscInt ghost_begin[3], ghost_size[3];
-  PetscInt begin[3], end[3];       // owned cells
+  PetscInt begin[3], end[3];  // owned cells
   PetscInt local(PetscInt i, PetscInt j, PetscInt k) const {
     return ((k - ghost_begin[2]) * ghost_size[1] + (j - ghost_begin[1])) * ghost_size[0] +
            (i - ghost_begin[0]);
@@ -101,8 +101,8 @@ void sweep(const Boxes& box, const std::vector<unsigned char>& fixed, double h, 
         if (fixed[box.owned(i, j, k)]) continue;
         const PetscInt at = box.local(i, j, k);
         const double az = box.dim == 3 ? upwind(at, k, 2) : kInfinity;
-        const double x = std::min(
-            godunov_update(upwind(at, i, 0), upwind(at, j, 1), az, box.dim, h), cap);
+        const double x =
+            std::min(godunov_update(upwind(at, i, 0), upwind(at, j, 1), az, box.dim, h), cap);
         if (x != d[at]) {
           if (d[at] < kInfinity)
             result.max_change = std::max(result.max_change, std::fabs(d[at] - x));
@@ -130,9 +130,8 @@ RedistanceStats redistance_interior(const Grid& grid, Vec phi, double band,
   Boxes box{};
   box.dim = dim;
   for (int a = 0; a < 3; ++a) box.cells[a] = a < dim ? grid.cells()[a] : 1;
-  MLSLS_CALL(DMDAGetGhostCorners(dm, &box.ghost_begin[0], &box.ghost_begin[1],
-                                 &box.ghost_begin[2], &box.ghost_size[0], &box.ghost_size[1],
-                                 &box.ghost_size[2]));
+  MLSLS_CALL(DMDAGetGhostCorners(dm, &box.ghost_begin[0], &box.ghost_begin[1], &box.ghost_begin[2],
+                                 &box.ghost_size[0], &box.ghost_size[1], &box.ghost_size[2]));
   for (int a = 0; a < 3; ++a) {
     box.begin[a] = grid.owned().begin[a];
     box.end[a] = grid.owned().end[a];

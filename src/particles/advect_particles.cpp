@@ -19,12 +19,18 @@ void advect_particles(const Grid& grid, Vec face_velocity, double dt, Particles&
   MLSLS_CALL(DMGlobalToLocalEnd(grid.face_dm(), face_velocity, INSERT_VALUES, local));
   PetscInt s[3] = {0, 0, 0}, m[3] = {1, 1, 1};
   MLSLS_CALL(DMDAGetGhostCorners(grid.face_dm(), &s[0], &s[1], &s[2], &m[0], &m[1], &m[2]));
-  if (dim == 2) { s[2] = 0; m[2] = 1; }
+  if (dim == 2) {
+    s[2] = 0;
+    m[2] = 1;
+  }
   const PetscScalar* u = nullptr;
   MLSLS_CALL(VecGetArrayRead(local, &u));
-  const FaceVelocityView velocity{u, dim, {int(s[0]), int(s[1]), int(s[2])},
+  const FaceVelocityView velocity{u,
+                                  dim,
+                                  {int(s[0]), int(s[1]), int(s[2])},
                                   {int(m[0]), int(m[1]), int(m[2])},
-                                  {grid.lower()[0], grid.lower()[1], grid.lower()[2]}, grid.h()};
+                                  {grid.lower()[0], grid.lower()[1], grid.lower()[2]},
+                                  grid.h()};
   const double h = grid.h();
   for (size_t p = 0; p < particles.owned; ++p) {
     double x0[3], x1[3], x2[3], v[3] = {0, 0, 0};

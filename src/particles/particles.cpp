@@ -93,9 +93,8 @@ mls::ParticleView Particles::view(size_t begin, size_t end) const {
 ParticleExchange::ParticleExchange(const Grid& grid) : grid_(grid) {
   MPI_Comm_rank(grid.comm(), &rank_);
   MPI_Comm_size(grid.comm(), &size_);
-  MLSLS_CALL(DMDAGetInfo(grid.cell_dm(), nullptr, nullptr, nullptr, nullptr, &ranks_[0],
-                         &ranks_[1], &ranks_[2], nullptr, nullptr, nullptr, nullptr, nullptr,
-                         nullptr));
+  MLSLS_CALL(DMDAGetInfo(grid.cell_dm(), nullptr, nullptr, nullptr, nullptr, &ranks_[0], &ranks_[1],
+                         &ranks_[2], nullptr, nullptr, nullptr, nullptr, nullptr, nullptr));
   const PetscInt* ranges[3] = {nullptr, nullptr, nullptr};
   MLSLS_CALL(DMDAGetOwnershipRanges(grid.cell_dm(), &ranges[0], &ranges[1], &ranges[2]));
   for (int d = 0; d < 3; ++d) {

@@ -54,8 +54,8 @@ bool interface_crosses_cell(const Grid& grid, const SlotView& view, PetscInt i, 
   return std::fabs(phi) <= reach;
 }
 
-void random_point_in_cell(std::int64_t id, const std::array<double, 3>& centre, double h,
-                          int dim, double x[3]) {
+void random_point_in_cell(std::int64_t id, const std::array<double, 3>& centre, double h, int dim,
+                          double x[3]) {
   std::uint64_t bits = mix(static_cast<std::uint64_t>(id));
   for (int d = 0; d < 3; ++d) {
     x[d] = centre[d];
@@ -70,7 +70,8 @@ void seed_cell(const Grid& grid, const TrackingParameters& tracking, const SlotV
                Particles& particles) {
   const std::int64_t cells =
       static_cast<std::int64_t>(grid.cells()[0]) * grid.cells()[1] * grid.cells()[2];
-  const std::int64_t cell = i + grid.cells()[0] * (j + static_cast<std::int64_t>(grid.cells()[1]) * k);
+  const std::int64_t cell =
+      i + grid.cells()[0] * (j + static_cast<std::int64_t>(grid.cells()[1]) * k);
   const std::array<double, 3> centre = grid.cell_centre(i, j, k);
   const double h = grid.h();
   for (int s = 0; s < tracking.seed_per_cell; ++s) {
@@ -81,8 +82,7 @@ void seed_cell(const Grid& grid, const TrackingParameters& tracking, const SlotV
     // Only particles that land in this cell: the cell is seeded for its own piece of the
     // interface, its neighbours seed theirs.
     bool inside = true;
-    for (int d = 0; d < grid.dim(); ++d)
-      inside = inside && std::fabs(x[d] - centre[d]) <= 0.5 * h;
+    for (int d = 0; d < grid.dim(); ++d) inside = inside && std::fabs(x[d] - centre[d]) <= 0.5 * h;
     if (inside) particles.push_back(x, n, region, id);
   }
 }
@@ -93,7 +93,8 @@ void seed_particles(const Grid& grid, const TrackingParameters& tracking, const 
   for (PetscInt k = r.begin[2]; k < r.end[2]; ++k)
     for (PetscInt j = r.begin[1]; j < r.end[1]; ++j)
       for (PetscInt i = r.begin[0]; i < r.end[0]; ++i) {
-        const double* cell = view.cell(static_cast<int>(i), static_cast<int>(j), static_cast<int>(k));
+        const double* cell =
+            view.cell(static_cast<int>(i), static_cast<int>(j), static_cast<int>(k));
         for (int s = 0; s < kMaxSlots; ++s) {
           if (cell[2 * s] == kNoRegion) continue;
           if (!interface_crosses_cell(grid, view, i, j, k, static_cast<int>(cell[2 * s]))) continue;

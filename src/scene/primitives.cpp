@@ -79,10 +79,14 @@ std::vector<Primitive> read_sphere_file(const std::string& path, int dim, Phase 
     s.radius = number(dim);
     if (!(s.radius > 0)) throw InputError(where + "radius must be positive");
     if (fields.size() > base) {
-      if (fields[base] == "gas") s.phase = Phase::gas;
-      else if (fields[base] == "liquid") s.phase = Phase::liquid;
-      else throw InputError(where + "phase '" + fields[base] + "' is neither gas nor liquid");
-      for (int d = 0; d < dim && fields.size() > base + 1; ++d) s.velocity[d] = number(base + 1 + d);
+      if (fields[base] == "gas")
+        s.phase = Phase::gas;
+      else if (fields[base] == "liquid")
+        s.phase = Phase::liquid;
+      else
+        throw InputError(where + "phase '" + fields[base] + "' is neither gas nor liquid");
+      for (int d = 0; d < dim && fields.size() > base + 1; ++d)
+        s.velocity[d] = number(base + 1 + d);
     }
     spheres.push_back(s);
   }
@@ -91,8 +95,8 @@ std::vector<Primitive> read_sphere_file(const std::string& path, int dim, Phase 
   return spheres;
 }
 
-std::vector<Primitive> random_pack(int dim, long count, unsigned long long seed,
-                                   double radius_min, double radius_max, double gap,
+std::vector<Primitive> random_pack(int dim, long count, unsigned long long seed, double radius_min,
+                                   double radius_max, double gap,
                                    const std::array<double, 3>& lower,
                                    const std::array<double, 3>& upper, Phase phase) {
   // mt19937_64 is fully specified by the standard; converting its output ourselves (53 bits)
@@ -136,9 +140,13 @@ std::vector<Primitive> random_pack(int dim, long count, unsigned long long seed,
           for (int other : buckets[(static_cast<size_t>(bz) * n[1] + by) * n[0] + bx]) {
             const Primitive& o = spheres[other];
             double dist2 = 0.0;
-            for (int d = 0; d < dim; ++d) dist2 += (s.centre[d] - o.centre[d]) * (s.centre[d] - o.centre[d]);
+            for (int d = 0; d < dim; ++d)
+              dist2 += (s.centre[d] - o.centre[d]) * (s.centre[d] - o.centre[d]);
             const double least = s.radius + o.radius + gap;
-            if (dist2 < least * least) { fits = false; break; }
+            if (dist2 < least * least) {
+              fits = false;
+              break;
+            }
           }
         }
     if (!fits) continue;

@@ -127,7 +127,8 @@ Scene make_scene(const Parameters& p) {
     if (!o.sphere_velocities.empty())
       for (int d = 0; d < dim; ++d) sphere.velocity[d] = o.sphere_velocities[dim * s + d];
     sphere.label = "sphere " + std::to_string(s + 1) + " of -scene_spheres";
-    if (!(sphere.radius > 0)) throw InputError("-scene_spheres: " + sphere.label + " has radius <= 0");
+    if (!(sphere.radius > 0))
+      throw InputError("-scene_spheres: " + sphere.label + " has radius <= 0");
     spheres.push_back(sphere);
   }
   if (!o.sphere_file.empty()) {
@@ -203,7 +204,8 @@ void build_scene(const Scene& scene, const Parameters& p, const Grid& grid, Regi
       distance = interior_distance(own, x);
     }
     for (size_t k : others)
-      if (k + 1 > region) distance = std::min(distance, std::max(0.0, scene.primitives[k].signed_distance(x, dim)));
+      if (k + 1 > region)
+        distance = std::min(distance, std::max(0.0, scene.primitives[k].signed_distance(x, dim)));
     distance = std::min(distance, std::max(0.0, index.nearest_surface(x)));
     // A region with no interface at all (a single-phase box): distance to the far wall.
     if (!std::isfinite(distance)) {
@@ -235,7 +237,10 @@ void build_scene(const Scene& scene, const Parameters& p, const Grid& grid, Regi
   // velocity on the walls.
   PetscInt fs[3] = {0, 0, 0}, fm[3] = {1, 1, 1};
   MLSLS_CALL(DMDAGetCorners(grid.face_dm(), &fs[0], &fs[1], &fs[2], &fm[0], &fm[1], &fm[2]));
-  if (dim == 2) { fs[2] = 0; fm[2] = 1; }
+  if (dim == 2) {
+    fs[2] = 0;
+    fm[2] = 1;
+  }
   PetscScalar* u = nullptr;
   MLSLS_CALL(VecGetArray(face_velocity, &u));
   local = 0;

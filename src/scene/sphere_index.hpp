@@ -28,10 +28,12 @@ class SphereIndex {
       extent = std::max(extent, upper[d] - lower[d]);
       volume *= upper[d] - lower[d];
     }
-    const double per_sphere = spheres_.empty() ? extent : std::pow(volume / spheres_.size(), 1.0 / dim_);
+    const double per_sphere =
+        spheres_.empty() ? extent : std::pow(volume / spheres_.size(), 1.0 / dim_);
     bucket_ = std::max({2.0 * radius_max, per_sphere, 1e-12 * extent});
     for (int d = 0; d < 3; ++d)
-      counts_[d] = d < dim_ ? std::max(1, static_cast<int>(std::ceil((upper[d] - lower[d]) / bucket_))) : 1;
+      counts_[d] =
+          d < dim_ ? std::max(1, static_cast<int>(std::ceil((upper[d] - lower[d]) / bucket_))) : 1;
     start_.assign(static_cast<size_t>(counts_[0]) * counts_[1] * counts_[2] + 1, 0);
     std::vector<int> bucket_of(spheres_.size());
     for (size_t s = 0; s < spheres_.size(); ++s) {
@@ -41,7 +43,8 @@ class SphereIndex {
     for (size_t b = 1; b < start_.size(); ++b) start_[b] += start_[b - 1];
     members_.resize(spheres_.size());
     std::vector<int> fill(start_.begin(), start_.end() - 1);
-    for (size_t s = 0; s < spheres_.size(); ++s) members_[fill[bucket_of[s]]++] = static_cast<int>(s);
+    for (size_t s = 0; s < spheres_.size(); ++s)
+      members_[fill[bucket_of[s]]++] = static_cast<int>(s);
   }
 
   // Index (into the list given) of the sphere containing x, or -1.
@@ -63,7 +66,8 @@ class SphereIndex {
         if (t <= static_cast<int>(s) || partner >= 0) return;
         const Primitive& b = *spheres_[t];
         double dist2 = 0.0;
-        for (int d = 0; d < dim_; ++d) dist2 += (a.centre[d] - b.centre[d]) * (a.centre[d] - b.centre[d]);
+        for (int d = 0; d < dim_; ++d)
+          dist2 += (a.centre[d] - b.centre[d]) * (a.centre[d] - b.centre[d]);
         if (dist2 < (a.radius + b.radius) * (a.radius + b.radius)) partner = t;
       });
       if (partner >= 0) return {static_cast<int>(s), partner};
@@ -88,7 +92,8 @@ class SphereIndex {
     for (int ring = 0; ring <= max_ring; ++ring) {
       // Spheres in ring `ring` have centres at least (ring - 1) buckets away.
       if (ring >= 1 && (ring - 1) * bucket_ - radius_max_ > best) break;
-      visit_ring(x, ring, [&](int s) { best = std::min(best, spheres_[s]->signed_distance(x, dim_)); });
+      visit_ring(x, ring,
+                 [&](int s) { best = std::min(best, spheres_[s]->signed_distance(x, dim_)); });
     }
     return best;
   }
@@ -97,10 +102,13 @@ class SphereIndex {
   std::array<int, 3> bucket_coords(const std::array<double, 3>& x) const {
     std::array<int, 3> b = {0, 0, 0};
     for (int d = 0; d < dim_; ++d)
-      b[d] = std::clamp(static_cast<int>(std::floor((x[d] - lower_[d]) / bucket_)), 0, counts_[d] - 1);
+      b[d] =
+          std::clamp(static_cast<int>(std::floor((x[d] - lower_[d]) / bucket_)), 0, counts_[d] - 1);
     return b;
   }
-  int flat(const std::array<int, 3>& b) const { return (b[2] * counts_[1] + b[1]) * counts_[0] + b[0]; }
+  int flat(const std::array<int, 3>& b) const {
+    return (b[2] * counts_[1] + b[1]) * counts_[0] + b[0];
+  }
 
   // Calls f(sphere) for spheres in buckets at Chebyshev distance <= ring from x's bucket.
   template <class F>

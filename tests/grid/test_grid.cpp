@@ -48,7 +48,10 @@ void check_linear_interpolation(const char* options) {
   DMCreateLocalVector(grid.face_dm(), &local);
   PetscInt gs[3] = {0, 0, 0}, gm[3] = {1, 1, 1};
   DMDAGetGhostCorners(grid.face_dm(), &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]);
-  if (dim == 2) { gs[2] = 0; gm[2] = 1; }
+  if (dim == 2) {
+    gs[2] = 0;
+    gm[2] = 1;
+  }
   PetscScalar* u = nullptr;
   VecGetArray(local, &u);
   long index = 0;
@@ -56,9 +59,12 @@ void check_linear_interpolation(const char* options) {
     for (PetscInt j = gs[1]; j < gs[1] + gm[1]; ++j)
       for (PetscInt i = gs[0]; i < gs[0] + gm[0]; ++i, ++index)
         for (int c = 0; c < dim; ++c) u[dim * index + c] = exact(c, grid.face_centre(c, i, j, k));
-  FaceVelocityView view{u, dim, {int(gs[0]), int(gs[1]), int(gs[2])},
+  FaceVelocityView view{u,
+                        dim,
+                        {int(gs[0]), int(gs[1]), int(gs[2])},
                         {int(gm[0]), int(gm[1]), int(gm[2])},
-                        {grid.lower()[0], grid.lower()[1], grid.lower()[2]}, grid.h()};
+                        {grid.lower()[0], grid.lower()[1], grid.lower()[2]},
+                        grid.h()};
   // Random points in this rank's cells.
   std::mt19937_64 engine(7 + testing::rank());
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -66,8 +72,9 @@ void check_linear_interpolation(const char* options) {
   for (int sample = 0; sample < 2000; ++sample) {
     std::array<double, 3> x = {0, 0, 0};
     for (int d = 0; d < dim; ++d)
-      x[d] = grid.lower()[d] + grid.h() * (grid.owned().begin[d] +
-                                           unit(engine) * (grid.owned().end[d] - grid.owned().begin[d]));
+      x[d] = grid.lower()[d] +
+             grid.h() * (grid.owned().begin[d] +
+                         unit(engine) * (grid.owned().end[d] - grid.owned().begin[d]));
     double velocity[3];
     interpolate_face_velocity(view, x.data(), velocity);
     for (int c = 0; c < dim; ++c) worst = std::max(worst, std::fabs(velocity[c] - exact(c, x)));

@@ -36,8 +36,8 @@ TEST(Checkpoint, RestartContinuesAsIfNeverStopped) {
   const std::string split_dir = testing::scratch_directory("split");
   const Snapshot straight = run("-max_steps 20 -output_dir " + straight_dir);
   run("-max_steps 10 -output_dir " + split_dir);
-  const Snapshot resumed = run("-max_steps 20 -output_dir " + split_dir + " -restart " +
-                               split_dir + "/" + checkpoint_file_name(10));
+  const Snapshot resumed = run("-max_steps 20 -output_dir " + split_dir + " -restart " + split_dir +
+                               "/" + checkpoint_file_name(10));
   EXPECT_EQ(straight.step, 20);
   EXPECT_EQ(resumed.step, 20);
   EXPECT_EQ(straight.time, resumed.time);  // bitwise: same dt sequence

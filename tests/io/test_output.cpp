@@ -55,7 +55,8 @@ std::vector<double> read_dataset(const std::string& file, const char* name,
 
 TEST(Output, FieldsAreWrittenInNaturalOrderWithAnXdmfIndex) {
   const std::string dir = testing::scratch_directory("fields");
-  const Parameters p = testing::parameters_from("-dim 3 -grid_cells 12,8,6 -domain_upper 1.5,1,0.75");
+  const Parameters p =
+      testing::parameters_from("-dim 3 -grid_cells 12,8,6 -domain_upper 1.5,1,0.75");
   Grid grid(PETSC_COMM_WORLD, p);
   Vec f = nullptr;
   DMCreateGlobalVector(grid.cell_dm(), &f);
@@ -109,7 +110,8 @@ TEST(Output, ParticlesFromEveryRankLandInOneFile) {
     int expected = 0;
     for (int r = 0; r < size; ++r) expected += r == 1 ? 0 : r + 1;
     std::vector<hsize_t> dims;
-    const std::vector<double> position = read_dataset(dir + "/particles_000003.h5", "position", &dims);
+    const std::vector<double> position =
+        read_dataset(dir + "/particles_000003.h5", "position", &dims);
     ASSERT_EQ(dims[0], static_cast<hsize_t>(expected));
     ASSERT_EQ(dims[1], 3u);
     size_t row = 0;

@@ -220,8 +220,8 @@ Distance two_bubbles(int dim) {
 void expect_rank_independent(const std::string& options, const Distance& distance,
                              const RedistanceOptions& redistance_options = {}) {
   // The parallel run starts from other garbage than the serial one, too.
-  const Result parallel = run(options, PETSC_COMM_WORLD, distance, 4.0, Garbage::near_band,
-                              redistance_options);
+  const Result parallel =
+      run(options, PETSC_COMM_WORLD, distance, 4.0, Garbage::near_band, redistance_options);
   if (testing::rank() == 0) {
     const Result serial =
         run(options, PETSC_COMM_SELF, distance, 4.0, Garbage::far_away, redistance_options);
@@ -251,8 +251,8 @@ TEST(Redistance, CapIsTheMinimumWithTheUncappedSolution) {
   RedistanceOptions capped;
   capped.max_distance = 0.1;
   const Result full = run("-grid_cells 64", PETSC_COMM_WORLD, bubbles);
-  const Result cap = run("-grid_cells 64", PETSC_COMM_WORLD, bubbles, 4.0, Garbage::far_away,
-                         capped);
+  const Result cap =
+      run("-grid_cells 64", PETSC_COMM_WORLD, bubbles, 4.0, Garbage::far_away, capped);
   size_t at_cap = 0;
   for (size_t c = 0; c < full.output.size(); ++c) {
     ASSERT_EQ(cap.output[c], std::max(full.output[c], -0.1)) << "cell " << c;

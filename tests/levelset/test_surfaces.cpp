@@ -24,8 +24,8 @@
 
 #include "mlsls/core/error.hpp"
 #include "mlsls/grid/grid.hpp"
-#include "mlsls/io/surfaces.hpp"
 #include "mlsls/grid/level_set_slots.hpp"
+#include "mlsls/io/surfaces.hpp"
 #include "support/test_support.hpp"
 
 namespace mlsls {
@@ -220,8 +220,8 @@ void check_surfaces(const std::string& options, const std::vector<Ball>& balls,
   EXPECT_LT(worst, vertex_tolerance) << "farthest vertex from the interface, in h";
   EXPECT_EQ(misoriented, 0);
   if (testing::rank() == 0)
-    std::printf("[ surfaces ] %dD: relative errors %.3e %.3e %.3e, farthest vertex %.4f h\n",
-                dim, (measure[0] - exact[0]) / exact[0], (measure[1] - exact[1]) / exact[1],
+    std::printf("[ surfaces ] %dD: relative errors %.3e %.3e %.3e, farthest vertex %.4f h\n", dim,
+                (measure[0] - exact[0]) / exact[0], (measure[1] - exact[1]) / exact[1],
                 (measure[2] - exact[2]) / exact[2], worst);
 
   // The same surfaces as one rank alone finds them: equal element counts, equal measures up
@@ -290,8 +290,7 @@ void check_surfaces(const std::string& options, const std::vector<Ball>& balls,
     EXPECT_NE(xmf.find(dim == 2 ? "TopologyType=\"Polyline\" NodesPerElement=\"2\""
                                 : "TopologyType=\"Triangle\""),
               std::string::npos);
-    EXPECT_NE(xmf.find("NumberOfElements=\"" + std::to_string(elements) + "\""),
-              std::string::npos);
+    EXPECT_NE(xmf.find("NumberOfElements=\"" + std::to_string(elements) + "\""), std::string::npos);
     EXPECT_NE(xmf.find("surfaces_000000.h5:/connectivity"), std::string::npos);
     EXPECT_EQ(xmf.find("surfaces_000001.h5"), std::string::npos);  // an empty collection
     EXPECT_NE(xmf.find("<Time Value=\"0.5\"/>"), std::string::npos);

@@ -21,7 +21,8 @@ std::vector<std::string> option_files(const std::string& dir) {
   if (DIR* d = opendir(dir.c_str())) {
     while (dirent* e = readdir(d)) {
       const std::string name = e->d_name;
-      if (name.size() > 5 && name.substr(name.size() - 5) == ".opts") files.push_back(dir + "/" + name);
+      if (name.size() > 5 && name.substr(name.size() - 5) == ".opts")
+        files.push_back(dir + "/" + name);
     }
     closedir(d);
   }

@@ -2,9 +2,9 @@
 // rank count, reproducible random packs, sphere files, and scenes that cannot be built.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <cmath>
 #include <fstream>
-#include <sys/stat.h>
 #include <limits>
 
 #include "mlsls/app/simulation.hpp"

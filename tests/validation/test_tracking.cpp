@@ -46,10 +46,11 @@ double relative_change(const TrackingRun& r, size_t region) {
 
 TEST(Tracking, DiskInSolidRotationKeepsItsArea) {
   // A quarter turn of a disk r 0.15 (D/h 19) about the domain centre.
-  const TrackingRun r = run("-grid_cells 64 -scene primitives -scene_spheres 0.5,0.75,0.15 "
-                            "-prescribed_velocity solid_rotation -vortex_period 6.283185307179586 "
-                            "-end_time 1.5707963267948966 -max_dt 1 -output_every 0 -output_dir " +
-                            testing::scratch_directory("rotation"));
+  const TrackingRun r =
+      run("-grid_cells 64 -scene primitives -scene_spheres 0.5,0.75,0.15 "
+          "-prescribed_velocity solid_rotation -vortex_period 6.283185307179586 "
+          "-end_time 1.5707963267948966 -max_dt 1 -output_every 0 -output_dir " +
+          testing::scratch_directory("rotation"));
   ASSERT_EQ(r.final_volume.size(), 2u);
   EXPECT_LT(relative_change(r, 1), 2e-3);  // VALIDATION.md: Zalesak bar 0.5%
   EXPECT_EQ(r.worst_overlap, 0);
@@ -62,11 +63,12 @@ TEST(Tracking, DiskInSolidRotationKeepsItsArea) {
 TEST(Tracking, FourTouchingRegionsRotateWithoutVacuumOrOverlap) {
   // Four disks r 0.099 at 0.2 spacing, touching their neighbours across a film far thinner
   // than a cell, in ambient gas: every cell belongs to exactly one region at every step.
-  const TrackingRun r = run(
-      "-grid_cells 64 -scene primitives "
-      "-scene_spheres 0.4,0.4,0.099,0.6,0.4,0.099,0.4,0.6,0.099,0.6,0.6,0.099 "
-      "-prescribed_velocity solid_rotation -vortex_period 6.283185307179586 -end_time 1 "
-      "-max_dt 1 -output_every 0 -output_dir " + testing::scratch_directory("four_regions"));
+  const TrackingRun r =
+      run("-grid_cells 64 -scene primitives "
+          "-scene_spheres 0.4,0.4,0.099,0.6,0.4,0.099,0.4,0.6,0.099,0.6,0.6,0.099 "
+          "-prescribed_velocity solid_rotation -vortex_period 6.283185307179586 -end_time 1 "
+          "-max_dt 1 -output_every 0 -output_dir " +
+          testing::scratch_directory("four_regions"));
   ASSERT_EQ(r.final_volume.size(), 5u);
   for (size_t region = 1; region < 5; ++region) EXPECT_LT(relative_change(r, region), 1e-2);
   EXPECT_EQ(r.worst_overlap, 0);
@@ -86,8 +88,7 @@ TEST(Tracking, SingleVortexEarlyStretchKeepsAreaOnAnyRankCount) {
   EXPECT_LT(relative_change(parallel, 1), 5e-3);
   EXPECT_EQ(parallel.lost, 0);
   if (testing::rank() == 0) {
-    const TrackingRun serial =
-        run(options + serial_dir, PETSC_COMM_SELF);
+    const TrackingRun serial = run(options + serial_dir, PETSC_COMM_SELF);
     EXPECT_EQ(serial.chi, parallel.chi);
     double worst = 0.0;
     for (size_t c = 0; c < serial.phi.size(); ++c)

@@ -25,8 +25,8 @@ class RunError : public std::runtime_error {
 class PetscFailure : public std::runtime_error {
  public:
   PetscFailure(PetscErrorCode code, const char* file, int line)
-      : std::runtime_error("PETSc error " + std::to_string(static_cast<int>(code)) + " at " +
-                           file + ":" + std::to_string(line)),
+      : std::runtime_error("PETSc error " + std::to_string(static_cast<int>(code)) + " at " + file +
+                           ":" + std::to_string(line)),
         code(code) {}
   PetscErrorCode code;
 };
@@ -34,8 +34,8 @@ class PetscFailure : public std::runtime_error {
 }  // namespace mlsls
 
 // Wrap every PETSc call in C++ code: MLSLS_CALL(VecSet(x, 0.0));
-#define MLSLS_CALL(...)                                                              \
-  do {                                                                               \
-    PetscErrorCode mlsls_ierr_ = (__VA_ARGS__);                                      \
+#define MLSLS_CALL(...)                                                                           \
+  do {                                                                                            \
+    PetscErrorCode mlsls_ierr_ = (__VA_ARGS__);                                                   \
     if (PetscUnlikely(mlsls_ierr_)) throw ::mlsls::PetscFailure(mlsls_ierr_, __FILE__, __LINE__); \
   } while (0)

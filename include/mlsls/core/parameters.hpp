@@ -21,53 +21,53 @@ enum class PrescribedVelocity { none, solid_rotation, single_vortex };
 
 struct SceneParameters {
   ScenePreset preset = ScenePreset::four_bubbles;
-  Phase ambient_phase = Phase::gas;        // phase of region 0, whatever no primitive covers
-  double liquid_below = -1.0;              // m; a liquid tank below this height (last axis); <0: none
-  std::vector<double> boxes;               // lo..., hi... per box (2*dim values each), m
+  Phase ambient_phase = Phase::gas;  // phase of region 0, whatever no primitive covers
+  double liquid_below = -1.0;        // m; a liquid tank below this height (last axis); <0: none
+  std::vector<double> boxes;         // lo..., hi... per box (2*dim values each), m
   Phase box_phase = Phase::liquid;
-  std::vector<double> box_velocities;      // initial velocity per box (dim values), m/s
-  std::vector<double> spheres;             // centre..., radius per sphere (dim+1 values), m
+  std::vector<double> box_velocities;  // initial velocity per box (dim values), m/s
+  std::vector<double> spheres;         // centre..., radius per sphere (dim+1 values), m
   Phase sphere_phase = Phase::gas;
-  std::vector<double> sphere_velocities;   // initial velocity per sphere (dim values), m/s
-  std::string sphere_file;                 // CSV: x,y[,z],r[,phase[,vx,vy[,vz]]]
-  PetscInt bubbles = 100;                  // random_pack: number of bubbles
-  PetscInt seed = 1;                       // random_pack: generator seed
-  double radius_min = 0.02;                // random_pack: smallest radius, m
-  double radius_max = 0.04;                // random_pack: largest radius, m
-  double gap = 2.0;                        // random_pack: least gap between bubbles, cells
-  double approach_speed = 0.5;             // four_bubbles: initial speed toward the centre, m/s
+  std::vector<double> sphere_velocities;  // initial velocity per sphere (dim values), m/s
+  std::string sphere_file;                // CSV: x,y[,z],r[,phase[,vx,vy[,vz]]]
+  PetscInt bubbles = 100;                 // random_pack: number of bubbles
+  PetscInt seed = 1;                      // random_pack: generator seed
+  double radius_min = 0.02;               // random_pack: smallest radius, m
+  double radius_max = 0.04;               // random_pack: largest radius, m
+  double gap = 2.0;                       // random_pack: least gap between bubbles, cells
+  double approach_speed = 0.5;            // four_bubbles: initial speed toward the centre, m/s
 };
 
 // MLSLS interface tracking (paper 4.2), lengths in cells of size h.
 struct TrackingParameters {
-  bool enabled = true;             // particles + regional level sets; off: chi, phi stay fixed
-  bool monitor = false;            // print tracking counts every step
-  PetscInt seed_per_cell = 0;      // n_seed; 0: 8 in 2D, 16 in 3D (paper 4.2.3)
-  double band = 4.0;               // narrow band r_N (cells)
-  double mls_radius = 2.0;         // MLS kernel radius r_mls (cells)
-  double remove_radius = 0.0;      // r_RM (cells); 0: h / (2 n_seed) in 2D, h / (2 sqrt(n_seed)) in 3D
+  bool enabled = true;         // particles + regional level sets; off: chi, phi stay fixed
+  bool monitor = false;        // print tracking counts every step
+  PetscInt seed_per_cell = 0;  // n_seed; 0: 8 in 2D, 16 in 3D (paper 4.2.3)
+  double band = 4.0;           // narrow band r_N (cells)
+  double mls_radius = 2.0;     // MLS kernel radius r_mls (cells)
+  double remove_radius = 0.0;  // r_RM (cells); 0: h / (2 n_seed) in 2D, h / (2 sqrt(n_seed)) in 3D
 };
 
 struct Parameters {
-  PetscInt dim = 2;                        // 2 or 3
+  PetscInt dim = 2;                                 // 2 or 3
   std::array<PetscInt, 3> cells = {128, 128, 128};  // cells per direction
   std::array<double, 3> lower = {0, 0, 0};          // domain lower corner, m
   std::array<double, 3> upper = {1, 1, 1};          // domain upper corner, m
-  double end_time = 1.0;                   // s
-  PetscInt max_steps = 1000000;            // step limit
-  double cfl = 0.5;                        // advection CFL number
-  double max_dt = 1e-2;                    // s; upper bound on the time step
-  std::array<double, 3> gravity = {0, 0, 0};  // m/s^2
-  double liquid_density = 1000.0;          // kg/m^3
-  double gas_density = 1.2;                // kg/m^3
-  double surface_tension = 0.0728;         // N/m, liquid-gas; a gas-gas film carries 2x
+  double end_time = 1.0;                            // s
+  PetscInt max_steps = 1000000;                     // step limit
+  double cfl = 0.5;                                 // advection CFL number
+  double max_dt = 1e-2;                             // s; upper bound on the time step
+  std::array<double, 3> gravity = {0, 0, 0};        // m/s^2
+  double liquid_density = 1000.0;                   // kg/m^3
+  double gas_density = 1.2;                         // kg/m^3
+  double surface_tension = 0.0728;                  // N/m, liquid-gas; a gas-gas film carries 2x
   PrescribedVelocity prescribed_velocity = PrescribedVelocity::none;
-  double vortex_period = 8.0;              // s; single vortex period T
-  std::string output_dir = "output";       // output directory
-  PetscInt output_every = 10;              // steps between field outputs; 0: first and last only
-  PetscInt checkpoint_every = 0;           // steps between checkpoints; 0: none but the last
-  std::string restart_file;                // checkpoint to continue from
-  PetscInt ghost_width = 3;                // ghost layers (MacCormack needs 2, MLS stencils 3)
+  double vortex_period = 8.0;         // s; single vortex period T
+  std::string output_dir = "output";  // output directory
+  PetscInt output_every = 10;         // steps between field outputs; 0: first and last only
+  PetscInt checkpoint_every = 0;      // steps between checkpoints; 0: none but the last
+  std::string restart_file;           // checkpoint to continue from
+  PetscInt ghost_width = 3;           // ghost layers (MacCormack needs 2, MLS stencils 3)
   SceneParameters scene;
   TrackingParameters tracking;
 };

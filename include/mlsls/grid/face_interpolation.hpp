@@ -21,7 +21,9 @@ struct FaceVelocityView {
 
   MLSLS_INLINE double at(int component, int i, int j, int k) const {
     return data[((static_cast<long>(k - start[2]) * size[1] + (j - start[1])) * size[0] +
-                 (i - start[0])) * dim + component];
+                 (i - start[0])) *
+                    dim +
+                component];
   }
 };
 
@@ -39,8 +41,14 @@ MLSLS_INLINE double interpolate_face_component(const FaceVelocityView& v, int c,
     const int lo = v.start[d];
     const int hi = v.start[d] + v.size[d] - 2;  // base index must leave room for i+1
     double w = s - i;
-    if (i < lo) { i = lo; w = 0.0; }
-    if (i > hi) { i = hi; w = 1.0; }
+    if (i < lo) {
+      i = lo;
+      w = 0.0;
+    }
+    if (i > hi) {
+      i = hi;
+      w = 1.0;
+    }
     base[d] = i;
     weight[d] = w;
   }

@@ -15,9 +15,7 @@ namespace mlsls {
 struct CellRange {
   std::array<PetscInt, 3> begin{};
   std::array<PetscInt, 3> end{};
-  PetscInt count() const {
-    return (end[0] - begin[0]) * (end[1] - begin[1]) * (end[2] - begin[2]);
-  }
+  PetscInt count() const { return (end[0] - begin[0]) * (end[1] - begin[1]) * (end[2] - begin[2]); }
 };
 
 class Grid {

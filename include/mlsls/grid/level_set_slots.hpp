@@ -20,7 +20,9 @@ constexpr int kSlotDofs = 2 * kMaxSlots;
 constexpr double kNoRegion = -1.0;
 constexpr double kFarAway = 1e30;
 
-MLSLS_INLINE int slots_for_dimension(int dim) { return dim == 2 ? 3 : 4; }
+MLSLS_INLINE int slots_for_dimension(int dim) {
+  return dim == 2 ? 3 : 4;
+}
 
 // phi_i of `region` in one cell's slots (a pointer to its kSlotDofs values); false if the
 // cell holds no slot for that region.
@@ -62,7 +64,6 @@ MLSLS_INLINE bool insert_slot(double* cell, int slots, int region, double phi) {
   return true;
 }
 
-
 // Read-only view of the ghosted slot array: cell (i, j, k) starts at
 // (((k - start[2]) * size[1] + (j - start[1])) * size[0] + (i - start[0])) * kSlotDofs.
 struct SlotView {
@@ -76,7 +77,8 @@ struct SlotView {
 
   MLSLS_INLINE const double* cell(int i, int j, int k) const {
     return data + ((static_cast<long>(k - start[2]) * size[1] + (j - start[1])) * size[0] +
-                   (i - start[0])) * kSlotDofs;
+                   (i - start[0])) *
+                      kSlotDofs;
   }
   MLSLS_INLINE bool contains(int i, int j, int k) const {
     return i >= start[0] && i < start[0] + size[0] && j >= start[1] && j < start[1] + size[1] &&
@@ -101,11 +103,12 @@ MLSLS_INLINE double interpolate_correction(const SlotView& v, const double x[3])
     const int a = c & 1, b = (c >> 1) & 1, e = (c >> 2) & 1;
     int i = base[0] + a, j = base[1] + b, k = base[2] + e;
     if (!v.contains(i, j, k)) continue;
-    const double weight = (a ? w[0] : 1 - w[0]) * (b ? w[1] : 1 - w[1]) *
-                          (v.dim == 3 ? (e ? w[2] : 1 - w[2]) : 1.0);
-    value += weight *
-             v.correction[(static_cast<long>(k - v.start[2]) * v.size[1] + (j - v.start[1])) *
-                              v.size[0] + (i - v.start[0])];
+    const double weight =
+        (a ? w[0] : 1 - w[0]) * (b ? w[1] : 1 - w[1]) * (v.dim == 3 ? (e ? w[2] : 1 - w[2]) : 1.0);
+    value +=
+        weight * v.correction[(static_cast<long>(k - v.start[2]) * v.size[1] + (j - v.start[1])) *
+                                  v.size[0] +
+                              (i - v.start[0])];
   }
   return value;
 }

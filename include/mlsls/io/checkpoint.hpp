@@ -17,12 +17,12 @@ namespace mlsls {
 struct CheckpointState {
   PetscInt step = 0;
   double time = 0.0;
-  double dt = 0.0;                      // the last step's dt
-  std::vector<Vec> grid_fields;         // chi, phi, face velocity, pressure... (named Vecs)
+  double dt = 0.0;               // the last step's dt
+  std::vector<Vec> grid_fields;  // chi, phi, face velocity, pressure... (named Vecs)
   RegionTable* regions = nullptr;
   std::vector<OutputRecord>* field_outputs = nullptr;
-  Particles* particles = nullptr;                // owned particles; null without tracking
-  const ParticleExchange* exchange = nullptr;    // decides which rank keeps which on reading
+  Particles* particles = nullptr;              // owned particles; null without tracking
+  const ParticleExchange* exchange = nullptr;  // decides which rank keeps which on reading
 };
 
 std::string checkpoint_file_name(PetscInt step);

@@ -20,10 +20,10 @@ struct RedistanceOptions {
 };
 
 struct RedistanceStats {
-  int iterations = 0;      // sweep rounds, the last of which changed nothing
-  int sweeps = 0;          // iterations * 2^dim
-  double max_change = 0.;  // largest finite change of d in one update, over all rounds
-  PetscInt interior_cells = 0;  // cells recomputed (phi <= -band on input), all ranks
+  int iterations = 0;            // sweep rounds, the last of which changed nothing
+  int sweeps = 0;                // iterations * 2^dim
+  double max_change = 0.;        // largest finite change of d in one update, over all rounds
+  PetscInt interior_cells = 0;   // cells recomputed (phi <= -band on input), all ranks
   PetscInt unreached_cells = 0;  // interior cells no band cell reaches: input value kept
 };
 

@@ -44,8 +44,8 @@ bool interface_crosses_cell(const Grid& grid, const SlotView& view, PetscInt i, 
 
 // A point of the cell around `centre` drawn from the particle id alone (any rank draws the
 // same).
-void random_point_in_cell(std::int64_t id, const std::array<double, 3>& centre, double h,
-                          int dim, double x[3]);
+void random_point_in_cell(std::int64_t id, const std::array<double, 3>& centre, double h, int dim,
+                          double x[3]);
 
 // Seeds n_seed particles of `region` (slot `slot` of owned cell i, j, k) projected onto
 // phi_i = 0, appended to `particles`.

@@ -21,7 +21,10 @@ struct Particles {
   size_t owned = 0;
 
   size_t size() const { return region.size(); }
-  void clear() { resize(0); owned = 0; }
+  void clear() {
+    resize(0);
+    owned = 0;
+  }
   void resize(size_t n);
   void push_back(const double x[3], const double n[3], int region_id, std::int64_t particle_id);
   // Copies particle `from` of `source` to the end.

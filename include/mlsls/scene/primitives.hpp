@@ -54,8 +54,8 @@ std::vector<Primitive> read_sphere_file(const std::string& path, int dim, Phase 
 
 // N non-overlapping spheres with radii uniform in [radius_min, radius_max] inside
 // [lower, upper], at least `gap` apart, reproducible from `seed` on any platform.
-std::vector<Primitive> random_pack(int dim, long count, unsigned long long seed,
-                                   double radius_min, double radius_max, double gap,
+std::vector<Primitive> random_pack(int dim, long count, unsigned long long seed, double radius_min,
+                                   double radius_max, double gap,
                                    const std::array<double, 3>& lower,
                                    const std::array<double, 3>& upper, Phase phase);
 
