@@ -41,6 +41,7 @@ TEST(Inputs, EverySceneFileBuilds) {
     {
       testing::ScopedOptions scope("-options_file " + file);
       ASSERT_TRUE(read_parameters(PETSC_COMM_WORLD, p));
+      EXPECT_NO_THROW(require_no_unused_options());  // no misspelt option in the file
     }
     Scene scene;
     ASSERT_NO_THROW(scene = make_scene(p));
