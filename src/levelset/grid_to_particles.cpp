@@ -134,7 +134,7 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
       ++stats.lost;
       continue;
     }
-    const double m = std::clamp(interpolate_correction(view, x), -0.5 * h, 0.5 * h);
+    const double m = std::clamp(interpolate_correction(view, x), -0.1 * h, 0.1 * h);
     for (int d = 0; d < grid.dim(); ++d)
       particles.position[d][p] = std::clamp(x[d] + m * particles.normal[d][p],
                                             grid.lower()[d] + 1e-9 * h, grid.upper()[d] - 1e-9 * h);
@@ -208,7 +208,7 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
               }
             }
             if (!ok) continue;
-            const double m = std::clamp(interpolate_correction(view, foot), -0.5 * h, 0.5 * h);
+            const double m = std::clamp(interpolate_correction(view, foot), -0.1 * h, 0.1 * h);
             bool inside = true;
             for (int d = 0; d < grid.dim(); ++d) {
               foot[d] += m * n[d];
