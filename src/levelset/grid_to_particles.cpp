@@ -122,7 +122,7 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
   // lies on its own region's MLS surface, phi_i = 0, so it moves by the correction m along
   // its (MLS) normal; projecting onto the (bi/tri)linear interpolant of phi_i instead would
   // pull convex interfaces inward by about h^2 kappa / 8 at every step (measured: 11% area
-  // lost per radian of solid rotation at D/h 19). |m| is capped at h/2: a larger correction
+  // lost per radian of solid rotation at D/h 19). |m| is capped at h/10 per step: a larger one
   // means the two regions disagree and the particle would jump across a thin film.
   std::vector<char> keep(particles.owned, 1);
   for (size_t p = 0; p < particles.owned; ++p) {
