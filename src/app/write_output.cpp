@@ -73,6 +73,17 @@ void Simulation::write_output() {
   MLSLS_CALL(PetscLogStagePush(stage_write_output_));
   update_derived_fields();
   field_writer_->write(step_, time_, {chi_, phi_, pressure_, density_}, {cell_velocity_});
+  SurfaceMesh mesh;
+  if (level_sets_) {
+    // Region surfaces (marching squares/tetrahedra of phi_i): written below, and their
+    // length/area goes into the region table.
+    std::vector<int> phases;
+    for (const Region& r : regions_.rows()) phases.push_back(static_cast<int>(r.phase));
+    mesh = extract_region_surfaces(*grid_, level_sets_->dm(), level_sets_->local(), phases);
+    const std::vector<double> measures = region_measures(comm_, mesh);
+    for (size_t r = 0; r < regions_.size(); ++r)
+      regions_[r].area = r < measures.size() ? measures[r] : 0.0;
+  }
   region_csv_->append(step_, time_, regions_);
   if (particle_writer_) {
     ParticleArrays arrays;
@@ -84,10 +95,6 @@ void Simulation::write_output() {
       arrays.region.push_back(particles_.region[p]);
     }
     particle_writer_->write(step_, time_, arrays);
-    std::vector<int> phases;
-    for (const Region& r : regions_.rows()) phases.push_back(static_cast<int>(r.phase));
-    const SurfaceMesh mesh =
-        extract_region_surfaces(*grid_, level_sets_->dm(), level_sets_->local(), phases);
     surface_writer_->write(step_, time_, mesh);
   }
   last_output_step_ = step_;

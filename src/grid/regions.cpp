@@ -111,6 +111,7 @@ void RegionTable::unpack(const std::vector<double>& values) {
     row.centroid = {f[5], f[6], f[7]};
     row.velocity = {f[8], f[9], f[10]};
     row.divergence_control = f[11];
+    row.area = f[12];
     row.origin = "checkpoint";
   }
 }

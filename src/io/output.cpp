@@ -327,7 +327,7 @@ void ParticleWriter::write_xdmf() const {
 namespace {
 const char* kRegionHeader =
     "step,time,id,phase,volume,target_volume,centroid_x,centroid_y,centroid_z,velocity_x,"
-    "velocity_y,velocity_z\n";
+    "velocity_y,velocity_z,area\n";
 }
 
 void RegionCsv::open(bool restart, PetscInt last_step) {
@@ -342,7 +342,7 @@ void RegionCsv::open(bool restart, PetscInt last_step) {
       char* end = nullptr;
       const long step = std::strtol(line.c_str(), &end, 10);
       const size_t fields = static_cast<size_t>(std::count(line.begin(), line.end(), ',')) + 1;
-      if (end != line.c_str() && *end == ',' && step <= last_step && fields == 12)
+      if (end != line.c_str() && *end == ',' && step <= last_step && fields == 13)
         kept += line + "\n";
     }
   }
@@ -357,7 +357,7 @@ void RegionCsv::append(PetscInt step, double time, const RegionTable& regions) {
     rows << step << "," << time << "," << r.id << "," << phase_name(r.phase) << "," << r.volume
          << "," << r.target_volume << "," << r.centroid[0] << "," << r.centroid[1] << ","
          << r.centroid[2] << "," << r.velocity[0] << "," << r.velocity[1] << "," << r.velocity[2]
-         << "\n";
+         << "," << r.area << "\n";
   std::FILE* file = std::fopen(path_.c_str(), "a");
   if (!file) throw RunError("cannot append to '" + path_ + "': " + std::strerror(errno));
   const std::string text = rows.str();

@@ -13,7 +13,7 @@ namespace mlsls {
 namespace {
 
 struct TrackingRun {
-  std::vector<double> initial_volume, final_volume;
+  std::vector<double> initial_volume, final_volume, final_area;
   long long worst_overlap = 0, worst_vacuum = 0, lost = 0;
   std::vector<double> chi, phi;
   long long particles = 0;
@@ -34,7 +34,10 @@ TrackingRun run(const std::string& options, MPI_Comm comm = PETSC_COMM_WORLD) {
     result.particles = s.particles;
   }
   simulation.run();  // writes the final output, which refreshes the region table
-  for (const Region& r : simulation.regions().rows()) result.final_volume.push_back(r.volume);
+  for (const Region& r : simulation.regions().rows()) {
+    result.final_volume.push_back(r.volume);
+    result.final_area.push_back(r.area);
+  }
   result.chi = testing::gather_natural(simulation.grid().cell_dm(), simulation.chi());
   result.phi = testing::gather_natural(simulation.grid().cell_dm(), simulation.phi());
   return result;
@@ -58,6 +61,8 @@ TEST(Tracking, DiskInSolidRotationKeepsItsArea) {
   // still appears now and then (see the issue notes), so at most one is tolerated for now.
   EXPECT_LE(r.worst_vacuum, 1);
   EXPECT_GT(r.particles, 500);
+  // The extracted surface's length (regions.csv "area") is the circle's, 2 pi r, within 1%.
+  EXPECT_NEAR(r.final_area[1], 2 * M_PI * 0.15, 0.01 * 2 * M_PI * 0.15);
 }
 
 TEST(Tracking, FourTouchingRegionsRotateWithoutVacuumOrOverlap) {
