@@ -24,17 +24,6 @@ int rank_of(MPI_Comm comm) {
   return rank;
 }
 
-// Writes `text` to `path` through a temporary file and a rename (rank 0 only).
-void write_text_file(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  std::FILE* file = std::fopen(temporary.c_str(), "w");
-  if (!file) throw RunError("cannot write '" + temporary + "': " + std::strerror(errno));
-  const bool ok = std::fwrite(text.data(), 1, text.size(), file) == text.size();
-  if (std::fclose(file) != 0 || !ok) throw RunError("cannot write '" + temporary + "'");
-  if (std::rename(temporary.c_str(), path.c_str()) != 0)
-    throw RunError("cannot rename '" + temporary + "': " + std::strerror(errno));
-}
-
 std::string step_file(const char* stem, PetscInt step) {
   char name[64];
   std::snprintf(name, sizeof(name), "%s_%06d.h5", stem, static_cast<int>(step));
@@ -46,6 +35,16 @@ const char* kXdmfHeader =
     " <Domain>\n";
 
 }  // namespace
+
+void write_text_file(const std::string& path, const std::string& text) {
+  const std::string temporary = path + ".tmp";
+  std::FILE* file = std::fopen(temporary.c_str(), "w");
+  if (!file) throw RunError("cannot write '" + temporary + "': " + std::strerror(errno));
+  const bool ok = std::fwrite(text.data(), 1, text.size(), file) == text.size();
+  if (std::fclose(file) != 0 || !ok) throw RunError("cannot write '" + temporary + "'");
+  if (std::rename(temporary.c_str(), path.c_str()) != 0)
+    throw RunError("cannot rename '" + temporary + "': " + std::strerror(errno));
+}
 
 void make_output_directory(MPI_Comm comm, const std::string& dir) {
   int status = 0;

@@ -197,18 +197,6 @@ int rank_of(MPI_Comm comm) {
   return rank;
 }
 
-// Writes `text` to `path` through a temporary file and a rename (rank 0 only); the same
-// pattern as output.cpp's.
-void write_text_file(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  std::FILE* file = std::fopen(temporary.c_str(), "w");
-  if (!file) throw RunError("cannot write '" + temporary + "': " + std::strerror(errno));
-  const bool ok = std::fwrite(text.data(), 1, text.size(), file) == text.size();
-  if (std::fclose(file) != 0 || !ok) throw RunError("cannot write '" + temporary + "'");
-  if (std::rename(temporary.c_str(), path.c_str()) != 0)
-    throw RunError("cannot rename '" + temporary + "': " + std::strerror(errno));
-}
-
 }  // namespace
 
 // --- Extraction ------------------------------------------------------------------------------
@@ -362,42 +350,14 @@ void SurfaceWriter::write(PetscInt step, double time, const SurfaceMesh& mesh) {
   const hid_t file = H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access);
   H5Pclose(access);
   if (file < 0) throw RunError("cannot create '" + temporary + "'");
-  const hid_t transfer = H5Pcreate(H5P_DATASET_XFER);
-  H5Pset_dxpl_mpio(transfer, H5FD_MPIO_COLLECTIVE);
-  bool ok = true;
-  // One dataset of `cols` values per row; this rank's `rows` rows start at row `first`.
-  auto write_dataset = [&](const char* name, hid_t type, const void* data, hsize_t cols,
-                           long long first, long long rows, long long all_rows) {
-    const int rank = cols > 1 ? 2 : 1;
-    const hsize_t file_dims[2] = {static_cast<hsize_t>(all_rows), cols};
-    const hid_t file_space = H5Screate_simple(rank, file_dims, nullptr);
-    const hid_t dataset =
-        H5Dcreate2(file, name, type, file_space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    ok = ok && dataset >= 0;
-    // Every rank takes part in the collective write, an empty rank with empty selections;
-    // with no row anywhere there is nothing to write (and the decision is the same on all).
-    if (all_rows > 0) {
-      const hsize_t start[2] = {static_cast<hsize_t>(first), 0};
-      const hsize_t count[2] = {static_cast<hsize_t>(rows), cols};
-      const hid_t memory_space = H5Screate_simple(rank, count, nullptr);
-      if (rows > 0) {
-        H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, count, nullptr);
-      } else {
-        H5Sselect_none(file_space);
-        H5Sselect_none(memory_space);
-      }
-      ok = ok && H5Dwrite(dataset, type, memory_space, file_space, transfer, data) >= 0;
-      H5Sclose(memory_space);
-    }
-    H5Sclose(file_space);
-    if (dataset >= 0) H5Dclose(dataset);
-  };
-  write_dataset("vertices", H5T_NATIVE_DOUBLE, mesh.vertices.data(), 3, offset[0], local[0],
-                total[0]);
-  write_dataset("connectivity", H5T_NATIVE_LLONG, connectivity.data(), columns, offset[1], local[1],
-                total[1]);
-  write_dataset("region", H5T_NATIVE_INT, mesh.region.data(), 1, offset[1], local[1], total[1]);
-  write_dataset("phase", H5T_NATIVE_INT, mesh.phase.data(), 1, offset[1], local[1], total[1]);
+  const unsigned element_columns = static_cast<unsigned>(columns);
+  bool ok =
+      write_rows(file, comm_, "vertices", H5T_NATIVE_DOUBLE, mesh.vertices.data(), local[0], 3);
+  ok = write_rows(file, comm_, "connectivity", H5T_NATIVE_LLONG, connectivity.data(), local[1],
+                  element_columns) &&
+       ok;
+  ok = write_rows(file, comm_, "region", H5T_NATIVE_INT, mesh.region.data(), local[1], 1) && ok;
+  ok = write_rows(file, comm_, "phase", H5T_NATIVE_INT, mesh.phase.data(), local[1], 1) && ok;
   {  // The time, as fields_<step>.h5 carries it (same value on every rank).
     const hid_t scalar = H5Screate(H5S_SCALAR);
     const hid_t attribute =
@@ -406,7 +366,6 @@ void SurfaceWriter::write(PetscInt step, double time, const SurfaceMesh& mesh) {
     if (attribute >= 0) H5Aclose(attribute);
     H5Sclose(scalar);
   }
-  H5Pclose(transfer);
   ok = H5Fclose(file) >= 0 && ok;
   int all_ok = ok ? 1 : 0;
   MPI_Allreduce(MPI_IN_PLACE, &all_ok, 1, MPI_INT, MPI_MIN, comm_);

@@ -24,6 +24,9 @@ struct OutputRecord {
 // Creates the directory (and parents) on rank 0; throws InputError if that fails.
 void make_output_directory(MPI_Comm comm, const std::string& dir);
 
+// Writes `text` to `path` through a temporary file and a rename (call on rank 0 only).
+void write_text_file(const std::string& path, const std::string& text);
+
 // Renames `from` to `to` on rank 0 after every rank is done with the file.
 void commit_file(MPI_Comm comm, const std::string& from, const std::string& to);
 
