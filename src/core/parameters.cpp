@@ -22,7 +22,8 @@ namespace {
 
 const char* const kPhaseNames[] = {"liquid", "gas"};
 const char* const kSceneNames[] = {"four_bubbles", "primitives", "random_pack"};
-const char* const kVelocityNames[] = {"none", "solid_rotation", "single_vortex"};
+const char* const kVelocityNames[] = {"none", "solid_rotation", "single_vortex",
+                                      "enright_deformation"};
 
 std::string describe(const std::vector<double>& values) {
   std::ostringstream out;
@@ -187,10 +188,11 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
     PetscInt index = static_cast<PetscInt>(p.prescribed_velocity);
     PetscCall(PetscOptionsEList("-prescribed_velocity",
                                 "Analytic velocity in place of the flow solver", nullptr,
-                                kVelocityNames, 3, kVelocityNames[index], &index, nullptr));
+                                kVelocityNames, 4, kVelocityNames[index], &index, nullptr));
     p.prescribed_velocity = static_cast<PrescribedVelocity>(index);
   }
-  PetscCall(PetscOptionsReal("-vortex_period", "Single-vortex period T (s)", nullptr,
+  PetscCall(PetscOptionsReal("-vortex_period",
+                             "Period T of the single vortex and Enright fields (s)", nullptr,
                              p.vortex_period, &p.vortex_period, nullptr));
   // Scene.
   {
@@ -331,6 +333,8 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   require(p.vortex_period > 0, "-vortex_period: must be positive");
   require(!(p.prescribed_velocity == PrescribedVelocity::single_vortex && p.dim != 2),
           "-prescribed_velocity single_vortex: 2D only (use -dim 2)");
+  require(!(p.prescribed_velocity == PrescribedVelocity::enright_deformation && p.dim != 3),
+          "-prescribed_velocity enright_deformation: 3D only (use -dim 3)");
   require(p.output_every >= 0, "-output_every: must be >= 0");
   require(p.checkpoint_every >= 0, "-checkpoint_every: must be >= 0");
   require(s.boxes.size() % (2 * p.dim) == 0,

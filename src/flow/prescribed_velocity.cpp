@@ -2,6 +2,7 @@
 
 #include <petscdmda.h>
 
+#include <array>
 #include <cmath>
 
 #include "mlsls/core/error.hpp"
@@ -26,10 +27,33 @@ double stream_function(const Parameters& p, double x, double y, double time) {
       const double sy = std::sin(M_PI * (y - p.lower[1]) / ly);
       return lx * sx * sx * sy * sy * std::cos(M_PI * time / p.vortex_period) / M_PI;
     }
+    case PrescribedVelocity::enright_deformation:  // not a stream-function field
     case PrescribedVelocity::none:
       break;
   }
   return 0.0;
+}
+
+// Enright et al. (2002) deformation in the unit cube mapped onto the domain, component c at
+// point x: u = 2 sin^2(pi x) sin(2 pi y) sin(2 pi z), v = -sin(2 pi x) sin^2(pi y) sin(2 pi z),
+// w = -sin(2 pi x) sin(2 pi y) sin^2(pi z), all times cos(pi t / T). Divergence-free in the
+// continuum; sampled on the faces it is not discretely so.
+double enright_component(const Parameters& p, int c, const std::array<double, 3>& x, double time) {
+  double s[3], s2[3];
+  for (int d = 0; d < 3; ++d) {
+    const double unit = (x[d] - p.lower[d]) / (p.upper[d] - p.lower[d]);
+    s[d] = std::sin(2.0 * M_PI * unit);
+    s2[d] = std::sin(M_PI * unit) * std::sin(M_PI * unit);
+  }
+  const double scale = (p.upper[0] - p.lower[0]) * std::cos(M_PI * time / p.vortex_period);
+  switch (c) {
+    case 0:
+      return 2.0 * scale * s2[0] * s[1] * s[2];
+    case 1:
+      return -scale * s[0] * s2[1] * s[2];
+    default:
+      return -scale * s[0] * s[1] * s2[2];
+  }
 }
 
 }  // namespace
@@ -52,6 +76,15 @@ void set_prescribed_velocity(const Grid& grid, const Parameters& p, double time,
   for (PetscInt k = s[2]; k < s[2] + m[2]; ++k)
     for (PetscInt j = s[1]; j < s[1] + m[1]; ++j)
       for (PetscInt i = s[0]; i < s[0] + m[0]; ++i, ++local) {
+        if (p.prescribed_velocity == PrescribedVelocity::enright_deformation) {
+          double* face = &a[dim * local];
+          const PetscInt index[3] = {i, j, k};
+          for (int c = 0; c < 3; ++c)
+            face[c] = index[c] == 0 || index[c] == grid.cells()[c]
+                          ? 0.0
+                          : enright_component(p, c, grid.face_centre(c, i, j, k), time);
+          continue;
+        }
         // Face x_{i-1/2}: u = (psi(x, y_top) - psi(x, y_bottom)) / h at the face's corners.
         const double x = grid.lower()[0] + i * h, y = grid.lower()[1] + j * h;
         double* face = &a[dim * local];

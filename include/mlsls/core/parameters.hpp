@@ -17,7 +17,7 @@ const char* phase_name(Phase phase);
 enum class ScenePreset { four_bubbles, primitives, random_pack };
 
 // Analytic velocity fields that replace the flow solver for geometry validation.
-enum class PrescribedVelocity { none, solid_rotation, single_vortex };
+enum class PrescribedVelocity { none, solid_rotation, single_vortex, enright_deformation };
 
 struct SceneParameters {
   ScenePreset preset = ScenePreset::four_bubbles;
