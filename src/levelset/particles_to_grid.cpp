@@ -48,10 +48,23 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
   auto key = [&](PetscInt i, PetscInt j, PetscInt k) {
     return (static_cast<std::int64_t>(k) * grid.cells()[1] + j) * grid.cells()[0] + i;
   };
+  // Cells holding particles first (many particles share a cell), then their neighbourhoods.
+  std::vector<std::int64_t> occupied;
+  occupied.reserve(end - begin);
   for (size_t p = begin; p < end; ++p) {
     PetscInt c[3] = {0, 0, 0};
     for (int d = 0; d < Dim; ++d)
       c[d] = static_cast<PetscInt>(std::floor((sorted.position[d][p] - grid.lower()[d]) / h));
+    occupied.push_back(key(c[0], c[1], c[2]));
+  }
+  std::sort(occupied.begin(), occupied.end());
+  occupied.erase(std::unique(occupied.begin(), occupied.end()), occupied.end());
+  for (std::int64_t cell_key : occupied) {
+    const PetscInt c[3] = {
+        static_cast<PetscInt>(cell_key % grid.cells()[0]),
+        static_cast<PetscInt>((cell_key / grid.cells()[0]) % grid.cells()[1]),
+        static_cast<PetscInt>(cell_key /
+                              (static_cast<std::int64_t>(grid.cells()[0]) * grid.cells()[1]))};
     for (int dk = (Dim == 3 ? -reach : 0); dk <= (Dim == 3 ? reach : 0); ++dk)
       for (int dj = -reach; dj <= reach; ++dj)
         for (int di = -reach; di <= reach; ++di) {
