@@ -6,6 +6,7 @@
 
 #include "mlsls/app/simulation.hpp"
 #include "mlsls/core/error.hpp"
+#include "mlsls/grid/ghosted_face_velocity.hpp"
 #include "mlsls/io/checkpoint.hpp"
 #include "mlsls/io/surfaces.hpp"
 
@@ -30,23 +31,10 @@ void Simulation::update_derived_fields() {
     MLSLS_CALL(VecRestoreArrayRead(chi_, &chi));
   }
   // Cell velocity: the mean of each component's two faces, (u_{i-1/2} + u_{i+1/2}) / 2.
-  Vec local = nullptr;
-  MLSLS_CALL(DMGetLocalVector(g.face_dm(), &local));
-  MLSLS_CALL(DMGlobalToLocalBegin(g.face_dm(), face_velocity_, INSERT_VALUES, local));
-  MLSLS_CALL(DMGlobalToLocalEnd(g.face_dm(), face_velocity_, INSERT_VALUES, local));
-  PetscInt gs[3] = {0, 0, 0}, gm[3] = {1, 1, 1};
-  MLSLS_CALL(DMDAGetGhostCorners(g.face_dm(), &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]));
-  if (dim == 2) {
-    gs[2] = 0;
-    gm[2] = 1;
-  }
-  const PetscScalar* u = nullptr;
+  const GhostedFaceVelocity ghosted(g, face_velocity_);
+  const FaceVelocityView& u = ghosted.view();
   PetscScalar* cell = nullptr;
-  MLSLS_CALL(VecGetArrayRead(local, &u));
   MLSLS_CALL(VecGetArray(cell_velocity_, &cell));
-  auto at = [&](int c, PetscInt i, PetscInt j, PetscInt k) {
-    return PetscRealPart(u[(((k - gs[2]) * gm[1] + (j - gs[1])) * gm[0] + (i - gs[0])) * dim + c]);
-  };
   const CellRange& r = g.owned();
   PetscInt index = 0;
   for (PetscInt k = r.begin[2]; k < r.end[2]; ++k)
@@ -55,11 +43,11 @@ void Simulation::update_derived_fields() {
         const PetscInt next[3][3] = {{i + 1, j, k}, {i, j + 1, k}, {i, j, k + 1}};
         for (int c = 0; c < 3; ++c)
           cell[3 * index + c] =
-              c < dim ? 0.5 * (at(c, i, j, k) + at(c, next[c][0], next[c][1], next[c][2])) : 0.0;
+              c < dim ? 0.5 * (u.at(c, int(i), int(j), int(k)) +
+                               u.at(c, int(next[c][0]), int(next[c][1]), int(next[c][2])))
+                      : 0.0;
       }
   MLSLS_CALL(VecRestoreArray(cell_velocity_, &cell));
-  MLSLS_CALL(VecRestoreArrayRead(local, &u));
-  MLSLS_CALL(DMRestoreLocalVector(g.face_dm(), &local));
   if (level_sets_) {
     const SlotView view = level_sets_->view();
     regions_.update_statistics(g, chi_, cell_velocity_, &view);

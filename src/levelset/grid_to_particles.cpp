@@ -36,45 +36,23 @@ long long remove_crowded(const Grid& grid, const TrackingParameters& t, Particle
   const double h = grid.h();
   const double remove_radius = t.remove_radius * h;
   const double density_radius = h;
-  Particles sorted = particles;  // owned + halo
-  std::vector<size_t> order(sorted.size());
-  for (size_t p = 0; p < order.size(); ++p) order[p] = p;
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    return sorted.region[a] != sorted.region[b] ? sorted.region[a] < sorted.region[b]
-                                                : sorted.id[a] < sorted.id[b];
-  });
-  std::vector<size_t> owned_index(sorted.size());
-  {
-    Particles copy = sorted;
-    for (size_t k = 0; k < order.size(); ++k) {
-      const size_t p = order[k];
-      for (int d = 0; d < 3; ++d) {
-        sorted.position[d][k] = copy.position[d][p];
-        sorted.normal[d][k] = copy.normal[d][p];
-      }
-      sorted.region[k] = copy.region[p];
-      sorted.id[k] = copy.id[p];
-      owned_index[k] = p;  // < particles.owned for owned ones
-    }
-  }
-  const std::vector<size_t> start = sorted.region_starts(region_count);
+  const RegionSurfaces surfaces(grid, t, particles, region_count);  // owned + halo, sorted
+  const Particles& sorted = surfaces.sorted();
   std::vector<char> keep(particles.owned, 1);
   long long removed = 0;
   std::vector<int> neighbours(4096);
   for (int region = 0; region < region_count; ++region) {
-    const size_t begin = start[region], end = start[region + 1];
-    if (begin == end) continue;
+    if (!surfaces.has_particles(region)) continue;
+    const size_t begin = surfaces.begin(region), end = surfaces.end(region);
     const mls::ParticleView view = sorted.view(begin, end);
-    mls::CellList cell_list;
-    cell_list.build_around_particles(Dim, density_radius, view);
-    const mls::CellListView cells = cell_list.view();
+    const mls::CellListView cells = surfaces.cells(region);
     std::vector<int> density(end - begin);
     for (size_t a = 0; a < end - begin; ++a) {
       const mls::Vec<Dim> x = mls::particle_position<Dim>(view, static_cast<int>(a));
       density[a] = mls::gather_neighbours(cells, view, x, density_radius, neighbours.data(), 0);
     }
     for (size_t a = 0; a < end - begin; ++a) {
-      const size_t original = owned_index[begin + a];
+      const size_t original = surfaces.origin(begin + a);
       if (original >= particles.owned) continue;  // a halo copy: its owner decides
       const mls::Vec<Dim> x = mls::particle_position<Dim>(view, static_cast<int>(a));
       const int found = mls::gather_neighbours(cells, view, x, remove_radius, neighbours.data(),

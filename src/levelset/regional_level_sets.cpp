@@ -4,6 +4,20 @@
 
 namespace mlsls {
 
+namespace {
+
+// Every cell of a slot vector (global or local) empty.
+void clear_all_slots(Vec slots) {
+  PetscScalar* a = nullptr;
+  PetscInt n = 0;
+  MLSLS_CALL(VecGetLocalSize(slots, &n));
+  MLSLS_CALL(VecGetArray(slots, &a));
+  for (PetscInt c = 0; c < n / kSlotDofs; ++c) clear_slots(&a[c * kSlotDofs]);
+  MLSLS_CALL(VecRestoreArray(slots, &a));
+}
+
+}  // namespace
+
 RegionalLevelSets::RegionalLevelSets(const Grid& grid)
     : grid_(grid), slots_(slots_for_dimension(grid.dim())) {
   dm_ = grid.create_aligned_dm(kSlotDofs, false);
@@ -14,12 +28,7 @@ RegionalLevelSets::RegionalLevelSets(const Grid& grid)
   MLSLS_CALL(DMCreateLocalVector(grid.cell_dm(), &local_correction_));
   MLSLS_CALL(VecSet(correction_, 0.0));
   // Empty slots everywhere.
-  PetscScalar* a = nullptr;
-  PetscInt n = 0;
-  MLSLS_CALL(VecGetLocalSize(global_, &n));
-  MLSLS_CALL(VecGetArray(global_, &a));
-  for (PetscInt c = 0; c < n / kSlotDofs; ++c) clear_slots(&a[c * kSlotDofs]);
-  MLSLS_CALL(VecRestoreArray(global_, &a));
+  clear_all_slots(global_);
   update_ghosts();
 }
 
@@ -37,12 +46,7 @@ SlotView RegionalLevelSets::update_ghosts() {
   if (local_array_) MLSLS_CALL(VecRestoreArrayRead(local_, &local_array_));
   local_array_ = nullptr;
   // Ghosts beyond the domain walls stay empty.
-  PetscScalar* a = nullptr;
-  PetscInt n = 0;
-  MLSLS_CALL(VecGetLocalSize(local_, &n));
-  MLSLS_CALL(VecGetArray(local_, &a));
-  for (PetscInt c = 0; c < n / kSlotDofs; ++c) clear_slots(&a[c * kSlotDofs]);
-  MLSLS_CALL(VecRestoreArray(local_, &a));
+  clear_all_slots(local_);
   MLSLS_CALL(DMGlobalToLocalBegin(dm_, global_, INSERT_VALUES, local_));
   MLSLS_CALL(DMGlobalToLocalEnd(dm_, global_, INSERT_VALUES, local_));
   MLSLS_CALL(VecGetArrayRead(local_, &local_array_));

@@ -1,36 +1,18 @@
 // advect_particles (paper 4.2.1): positions by third-order TVD Runge-Kutta in the face
 // velocity u_G, normals by dn/dt = -(grad u)^T n, renormalised.
-#include <petscdmda.h>
-
 #include <algorithm>
 #include <cmath>
 
 #include "mlsls/core/error.hpp"
-#include "mlsls/grid/face_interpolation.hpp"
+#include "mlsls/grid/ghosted_face_velocity.hpp"
 #include "mlsls/levelset/tracking.hpp"
 
 namespace mlsls {
 
 void advect_particles(const Grid& grid, Vec face_velocity, double dt, Particles& particles) {
   const int dim = grid.dim();
-  Vec local = nullptr;
-  MLSLS_CALL(DMGetLocalVector(grid.face_dm(), &local));
-  MLSLS_CALL(DMGlobalToLocalBegin(grid.face_dm(), face_velocity, INSERT_VALUES, local));
-  MLSLS_CALL(DMGlobalToLocalEnd(grid.face_dm(), face_velocity, INSERT_VALUES, local));
-  PetscInt s[3] = {0, 0, 0}, m[3] = {1, 1, 1};
-  MLSLS_CALL(DMDAGetGhostCorners(grid.face_dm(), &s[0], &s[1], &s[2], &m[0], &m[1], &m[2]));
-  if (dim == 2) {
-    s[2] = 0;
-    m[2] = 1;
-  }
-  const PetscScalar* u = nullptr;
-  MLSLS_CALL(VecGetArrayRead(local, &u));
-  const FaceVelocityView velocity{u,
-                                  dim,
-                                  {int(s[0]), int(s[1]), int(s[2])},
-                                  {int(m[0]), int(m[1]), int(m[2])},
-                                  {grid.lower()[0], grid.lower()[1], grid.lower()[2]},
-                                  grid.h()};
+  const GhostedFaceVelocity ghosted(grid, face_velocity);
+  const FaceVelocityView& velocity = ghosted.view();
   const double h = grid.h();
   for (size_t p = 0; p < particles.owned; ++p) {
     double x0[3], x1[3], x2[3], v[3] = {0, 0, 0};
@@ -68,8 +50,6 @@ void advect_particles(const Grid& grid, Vec face_velocity, double dt, Particles&
       if (length > 0) particles.normal[d][p] = n[d] / length;
     }
   }
-  MLSLS_CALL(VecRestoreArrayRead(local, &u));
-  MLSLS_CALL(DMRestoreLocalVector(grid.face_dm(), &local));
 }
 
 }  // namespace mlsls

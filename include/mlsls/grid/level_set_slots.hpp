@@ -86,17 +86,28 @@ struct SlotView {
   }
 };
 
-// The overlap/vacuum correction m at x (bilinear/trilinear between cell centres; 0 where it
-// was not applied). Moving a particle by m along its normal puts it on the corrected
-// phi_i - m = 0 without re-sampling phi_i itself.
-MLSLS_INLINE double interpolate_correction(const SlotView& v, const double x[3]) {
-  int base[3] = {0, 0, 0};
-  double w[3] = {0, 0, 0};
+// The (bi/tri)linear stencil between cell centres around x: lowest corner cell `base` and
+// the weights w of its upper neighbours per direction.
+MLSLS_INLINE void cell_centre_stencil(const SlotView& v, const double x[3], int base[3],
+                                      double w[3]) {
+  for (int d = 0; d < 3; ++d) {
+    base[d] = 0;
+    w[d] = 0.0;
+  }
   for (int d = 0; d < v.dim; ++d) {
     const double s = (x[d] - v.lower[d]) / v.h - 0.5;
     base[d] = static_cast<int>(std::floor(s));
     w[d] = s - base[d];
   }
+}
+
+// The overlap/vacuum correction m at x (bilinear/trilinear between cell centres; 0 where it
+// was not applied). Moving a particle by m along its normal puts it on the corrected
+// phi_i - m = 0 without re-sampling phi_i itself.
+MLSLS_INLINE double interpolate_correction(const SlotView& v, const double x[3]) {
+  int base[3];
+  double w[3];
+  cell_centre_stencil(v, x, base, w);
   double value = 0.0;
   const int corners = v.dim == 3 ? 8 : 4;
   for (int c = 0; c < corners; ++c) {
@@ -117,13 +128,9 @@ MLSLS_INLINE double interpolate_correction(const SlotView& v, const double x[3])
 // when a corner of the stencil holds no slot for the region (x is outside phi_i's band).
 MLSLS_INLINE bool interpolate_regional_phi(const SlotView& v, int region, const double x[3],
                                            double* phi, double gradient[3]) {
-  int base[3] = {0, 0, 0};
-  double w[3] = {0, 0, 0};
-  for (int d = 0; d < v.dim; ++d) {
-    const double s = (x[d] - v.lower[d]) / v.h - 0.5;
-    base[d] = static_cast<int>(std::floor(s));
-    w[d] = s - base[d];
-  }
+  int base[3];
+  double w[3];
+  cell_centre_stencil(v, x, base, w);
   const int corners = v.dim == 3 ? 8 : 4;
   double value = 0.0, g[3] = {0, 0, 0};
   for (int c = 0; c < corners; ++c) {

@@ -27,6 +27,8 @@ class RegionSurfaces {
   // Index in the particles given to the constructor of sorted particle k.
   size_t origin(size_t k) const { return origin_[k]; }
   const mls::SurfaceParams& params() const { return params_; }
+  // The cell list of `region`'s particles (any query radius works; cells are r_mls wide).
+  mls::CellListView cells(int region) const { return cell_lists_[region]->view(); }
 
   // Algorithm 1 at x on `region`'s particles (status no_particle_in_range if none near).
   template <int Dim>
