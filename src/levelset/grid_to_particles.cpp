@@ -14,6 +14,10 @@ namespace mlsls {
 
 namespace {
 
+// Largest correction |m| (cells) at which a particle is still moved onto the corrected
+// surface; beyond it the regions disagree by more than a cell (see step 1).
+constexpr double kDisagreementLimit = 0.5;
+
 std::int64_t owned_cell_of(const Grid& grid, const Particles& particles, size_t p) {
   const CellRange& r = grid.owned();
   PetscInt c[3] = {0, 0, 0};
@@ -74,18 +78,20 @@ long long remove_crowded(const Grid& grid, const TrackingParameters& t, Particle
   return removed;
 }
 
-// A new particle must lie near the particles it was fitted to: a quadratic extrapolated a
-// few cells off (at an under-resolved tip) would plant particles where the region is not.
+// A new particle must lie near the particles it was fitted to, with a normal close to
+// theirs: a quadratic extrapolated a few cells off, or turned over at an under-resolved tip,
+// would plant particles where the region is not.
 bool near_closest(const RegionSurfaces& surfaces, int region, int closest, const double* foot,
-                  int dim, double h) {
+                  const double* normal, int dim, double h) {
   if (closest < 0) return false;
   const size_t p = surfaces.begin(region) + static_cast<size_t>(closest);
-  double d2 = 0.0;
+  double d2 = 0.0, agreement = 0.0;
   for (int d = 0; d < dim; ++d) {
     const double delta = foot[d] - surfaces.sorted().position[d][p];
     d2 += delta * delta;
+    agreement += normal[d] * surfaces.sorted().normal[d][p];
   }
-  return d2 <= h * h;
+  return d2 <= h * h && agreement >= kNormalAgreement;
 }
 
 }  // namespace
@@ -112,7 +118,17 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
       ++stats.lost;
       continue;
     }
-    const double m = std::clamp(interpolate_correction(view, x), -0.1 * h, 0.1 * h);
+    const double raw_correction = interpolate_correction(view, x);
+    if (std::fabs(raw_correction) > kDisagreementLimit * h) {
+      // The two nearest regions' surfaces lie more than h apart here: the particle sits on
+      // a surface that its neighbour region does not see (an MLS fit extrapolated past an
+      // under-resolved tip). Keeping it would let reseeding grow that surface by up to h a
+      // step; the region keeps only what the grid can represent.
+      keep[p] = 0;
+      ++stats.disagreeing;
+      continue;
+    }
+    const double m = std::clamp(raw_correction, -0.1 * h, 0.1 * h);
     for (int d = 0; d < grid.dim(); ++d)
       particles.position[d][p] = std::clamp(x[d] + m * particles.normal[d][p],
                                             grid.lower()[d] + 1e-9 * h, grid.upper()[d] - 1e-9 * h);
@@ -170,7 +186,7 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
               const mls::SurfaceSample<2> sample = surfaces.query<2>(region, {{x[0], x[1]}});
               ok = mls::has_surface_geometry(sample.status) &&
                    near_closest(surfaces, region, sample.closest_particle, sample.foot.component,
-                                grid.dim(), h);
+                                sample.normal.component, grid.dim(), h);
               for (int d = 0; d < 2 && ok; ++d) {
                 foot[d] = sample.foot[d];
                 n[d] = sample.normal[d];
@@ -179,14 +195,16 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
               const mls::SurfaceSample<3> sample = surfaces.query<3>(region, {{x[0], x[1], x[2]}});
               ok = mls::has_surface_geometry(sample.status) &&
                    near_closest(surfaces, region, sample.closest_particle, sample.foot.component,
-                                grid.dim(), h);
+                                sample.normal.component, grid.dim(), h);
               for (int d = 0; d < 3 && ok; ++d) {
                 foot[d] = sample.foot[d];
                 n[d] = sample.normal[d];
               }
             }
             if (!ok) continue;
-            const double m = std::clamp(interpolate_correction(view, foot), -0.1 * h, 0.1 * h);
+            const double raw_correction = interpolate_correction(view, foot);
+            if (std::fabs(raw_correction) > kDisagreementLimit * h) continue;  // as above
+            const double m = std::clamp(raw_correction, -0.1 * h, 0.1 * h);
             bool inside = true;
             for (int d = 0; d < grid.dim(); ++d) {
               foot[d] += m * n[d];
@@ -212,12 +230,14 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
   stats.removed = grid.dim() == 2 ? remove_crowded<2>(grid, t, particles, region_count)
                                   : remove_crowded<3>(grid, t, particles, region_count);
   stats.particles = static_cast<long long>(particles.owned);
-  long long counts[4] = {stats.particles, stats.reseeded_cells, stats.removed, stats.lost};
-  MPI_Allreduce(MPI_IN_PLACE, counts, 4, MPI_LONG_LONG, MPI_SUM, grid.comm());
+  long long counts[5] = {stats.particles, stats.reseeded_cells, stats.removed, stats.lost,
+                         stats.disagreeing};
+  MPI_Allreduce(MPI_IN_PLACE, counts, 5, MPI_LONG_LONG, MPI_SUM, grid.comm());
   stats.particles = counts[0];
   stats.reseeded_cells = counts[1];
   stats.removed = counts[2];
   stats.lost = counts[3];
+  stats.disagreeing = counts[4];
   return stats;
 }
 

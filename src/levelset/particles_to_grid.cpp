@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "mlsls/core/error.hpp"
+#include "mlsls/levelset/redistance.hpp"
 #include "mlsls/levelset/region_surfaces.hpp"
 #include "mlsls/levelset/tracking.hpp"
 
@@ -16,6 +17,10 @@ double tracking_halo_width(const Grid& grid, const TrackingParameters& t) {
 }
 
 namespace {
+
+// Smallest |cos| between x_c - x_proj and the surface normal at x_proj for which phi_i's sign
+// is taken (60 degrees; convex corners give at most 45).
+constexpr double kSideCosine = 0.5;
 
 // Algorithm 1 for every owned band cell of one region; slots updated in place.
 template <int Dim>
@@ -35,11 +40,18 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
     const mls::SurfaceSample<Dim> sample = surfaces.query<Dim>(region, x);
     // A stray particle (no fit through it, or one passing more than h/2 away) would keep a
     // band of its own alive; it is marked and dropped by grid_to_particles.
-    if (!mls::has_surface_geometry(sample.status) || norm(sample.foot - x) > 0.5 * h) {
-      particles.region[surfaces.origin(p)] = -1;
+    // So would a fit that turns the particle's advected normal by more than 60 degrees:
+    // at a tip thinner than the fit radius the quadratic is not a graph over the tangent
+    // line, and the flipped normal it gives would flip the sign of phi_i cells away.
+    const size_t original = surfaces.origin(p);
+    double agreement = 0.0;
+    for (int d = 0; d < Dim; ++d) agreement += sample.normal[d] * particles.normal[d][original];
+    if (!mls::has_surface_geometry(sample.status) || norm(sample.foot - x) > 0.5 * h ||
+        agreement < kNormalAgreement) {
+      particles.region[original] = -1;
       continue;
     }
-    for (int d = 0; d < Dim; ++d) particles.normal[d][surfaces.origin(p)] = sample.normal[d];
+    for (int d = 0; d < Dim; ++d) particles.normal[d][original] = sample.normal[d];
   }
   // Band cells: those within r_N of a cell holding one of the region's particles.
   const CellRange& owned = grid.owned();
@@ -90,10 +102,87 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
     if (sample.status == mls::SurfaceStatus::no_particle_in_range) continue;
     if (!mls::has_surface_geometry(sample.status)) ++stats.fallback_fits;
     if (std::fabs(sample.signed_distance) >= t.band * h) continue;
+    // The sign of phi_i says on which side of the surface x_c lies. Beyond the open end of a
+    // particle curve (the tip of a filament thinner than a cell, whose cap the particles do
+    // not resolve) x_c - x_proj runs along the surface rather than across it and the side is
+    // undefined; such a cell gets no value from this region.
+    const double distance = norm(x - sample.foot);
+    if (distance > 1e-3 * h &&
+        std::fabs(dot(sample.normal, x - sample.foot)) < kSideCosine * distance) {
+      ++stats.beyond_edge;
+      continue;
+    }
     const PetscInt local =
         ((k - owned.begin[2]) * ny + (j - owned.begin[1])) * nx + (i - owned.begin[0]);
     insert_slot(&slots[local * kSlotDofs], slot_count, region, sample.signed_distance);
   }
+}
+
+// A band cell that no region claims (every region that reaches it puts it outside, or
+// skipped it as lying beyond a particle curve's end) would keep a stale indicator; it takes
+// the indicator most of its claimed neighbours (3^dim stencil) agree on, or keeps its own.
+void settle_unclaimed_cells(const Grid& grid, Vec chi, const std::vector<unsigned char>& known,
+                            const std::vector<unsigned char>& unclaimed) {
+  const DM dm = grid.cell_dm();
+  Vec claimed = nullptr, local = nullptr;
+  MLSLS_CALL(DMGetGlobalVector(dm, &claimed));
+  MLSLS_CALL(DMGetLocalVector(dm, &local));
+  MLSLS_CALL(VecCopy(chi, claimed));
+  PetscScalar* values = nullptr;
+  MLSLS_CALL(VecGetArray(claimed, &values));
+  for (size_t c = 0; c < known.size(); ++c)
+    if (!known[c]) values[c] = -1.0;
+  MLSLS_CALL(VecRestoreArray(claimed, &values));
+  MLSLS_CALL(VecSet(local, -1.0));
+  MLSLS_CALL(DMGlobalToLocal(dm, claimed, INSERT_VALUES, local));
+  PetscInt gs[3] = {0, 0, 0}, gm[3] = {1, 1, 1};
+  MLSLS_CALL(DMDAGetGhostCorners(dm, &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]));
+  if (grid.dim() == 2) {
+    gs[2] = 0;
+    gm[2] = 1;
+  }
+  const PetscScalar* neighbourhood = nullptr;
+  PetscScalar* chi_array = nullptr;
+  MLSLS_CALL(VecGetArrayRead(local, &neighbourhood));
+  MLSLS_CALL(VecGetArray(chi, &chi_array));
+  const CellRange& owned = grid.owned();
+  const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];
+  const int reach_z = grid.dim() == 3 ? 1 : 0;
+  std::vector<std::pair<double, int>> votes;
+  for (size_t c = 0; c < unclaimed.size(); ++c) {
+    if (!unclaimed[c]) continue;
+    const PetscInt i = owned.begin[0] + static_cast<PetscInt>(c) % nx,
+                   j = owned.begin[1] + (static_cast<PetscInt>(c) / nx) % ny,
+                   k = owned.begin[2] + static_cast<PetscInt>(c) / (nx * ny);
+    votes.clear();
+    for (int dk = -reach_z; dk <= reach_z; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const PetscInt a = i + di - gs[0], b = j + dj - gs[1], e = k + dk - gs[2];
+          if (a < 0 || b < 0 || e < 0 || a >= gm[0] || b >= gm[1] || e >= gm[2]) continue;
+          const double region = PetscRealPart(neighbourhood[(e * gm[1] + b) * gm[0] + a]);
+          if (region < 0) continue;
+          auto it = std::find_if(votes.begin(), votes.end(),
+                                 [&](const auto& v) { return v.first == region; });
+          if (it == votes.end())
+            votes.emplace_back(region, 1);
+          else
+            ++it->second;
+        }
+    // Most votes; ties to the smaller region, so the result does not depend on the order.
+    double best = -1.0;
+    int most = 0;
+    for (const auto& [region, count] : votes)
+      if (count > most || (count == most && region < best)) {
+        best = region;
+        most = count;
+      }
+    if (most > 0) chi_array[c] = best;
+  }
+  MLSLS_CALL(VecRestoreArray(chi, &chi_array));
+  MLSLS_CALL(VecRestoreArrayRead(local, &neighbourhood));
+  MLSLS_CALL(DMRestoreLocalVector(dm, &local));
+  MLSLS_CALL(DMRestoreGlobalVector(dm, &claimed));
 }
 
 }  // namespace
@@ -155,6 +244,9 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
   MLSLS_CALL(VecGetArray(chi, &chi_array));
   MLSLS_CALL(VecGetArray(phi, &phi_array));
   const double h = grid.h();
+  // Cells whose region the band decides; the others follow the nearest of them (below).
+  std::vector<unsigned char> chi_known(static_cast<size_t>(cells), 0);
+  std::vector<unsigned char> unclaimed(static_cast<size_t>(cells), 0);
   for (PetscInt c = 0; c < cells; ++c) {
     double* cell = &slots[c * kSlotDofs];
     correction[c] = 0.0;
@@ -175,8 +267,12 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
     } else if (cell[1] > 0.5 * h) {
       ++stats.vacuum_cells;  // outside the only region tracked here
     }
-    if (cell[1] <= 0.0 && (cell[0] == chi_array[c] || neighbour_was(c, cell[0])))
+    if (cell[1] <= 0.0 && (cell[0] == chi_array[c] || neighbour_was(c, cell[0]))) {
       chi_array[c] = cell[0];
+      chi_known[c] = 1;
+    } else {
+      unclaimed[c] = 1;
+    }
     phi_array[c] = -std::fabs(cell[1]);
   }
   MLSLS_CALL(VecRestoreArray(phi, &phi_array));
@@ -186,14 +282,18 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
   MLSLS_CALL(DMRestoreLocalVector(grid.cell_dm(), &previous_chi));
   MLSLS_CALL(VecRestoreArray(level_sets.global(), &slots));
   level_sets.update_ghosts();
+  settle_unclaimed_cells(grid, chi, chi_known, unclaimed);
+  // phi_G in the region interiors by fast sweeping from the band (redistance.hpp).
+  redistance_interior(grid, phi, t.band * h);
 
-  long long counts[4] = {stats.band_cells, stats.overlap_cells, stats.vacuum_cells,
-                         stats.fallback_fits};
-  MPI_Allreduce(MPI_IN_PLACE, counts, 4, MPI_LONG_LONG, MPI_SUM, grid.comm());
+  long long counts[5] = {stats.band_cells, stats.overlap_cells, stats.vacuum_cells,
+                         stats.fallback_fits, stats.beyond_edge};
+  MPI_Allreduce(MPI_IN_PLACE, counts, 5, MPI_LONG_LONG, MPI_SUM, grid.comm());
   stats.band_cells = counts[0];
   stats.overlap_cells = counts[1];
   stats.vacuum_cells = counts[2];
   stats.fallback_fits = counts[3];
+  stats.beyond_edge = counts[4];
   return stats;
 }
 

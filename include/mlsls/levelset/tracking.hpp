@@ -23,10 +23,17 @@ struct TrackingStats {
   long long overlap_cells = 0;   // two regions both claim the cell by more than h/2
   long long vacuum_cells = 0;    // no region claims the cell by more than h/2
   long long fallback_fits = 0;   // Algorithm 1 fell back to the closest particle
+  long long beyond_edge = 0;     // band values skipped: the cell lies off a particle curve's end
   long long reseeded_cells = 0;  // (cell, region) pairs refilled
   long long removed = 0;         // particles removed as too close to a neighbour
   long long lost = 0;            // particles that left their region's band and were dropped
+  long long disagreeing = 0;     // particles dropped where two regions disagree by over h/2
 };
+
+// Smallest cosine (60 degrees) between a particle's normal and the MLS normal fitted at it,
+// or between a reseeded particle's fitted normal and its closest particle's: a larger turn
+// within one step means the fit is not a graph over the tangent plane (an under-resolved tip).
+constexpr double kNormalAgreement = 0.5;
 
 // Deterministic id of the k-th particle seeded in a cell's slot at a step: unique, and the
 // same whichever rank seeds it.
