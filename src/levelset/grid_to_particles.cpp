@@ -78,6 +78,22 @@ long long remove_crowded(const Grid& grid, const TrackingParameters& t, Particle
   return removed;
 }
 
+// Whether a cell centre of the particle's interpolation stencil lies inside its region
+// (corrected phi_i < 0). Not so on a filament thinner than a cell: the grid cannot hold it.
+bool region_seen_by_stencil(const SlotView& view, int region, const double x[3]) {
+  int base[3];
+  double w[3];
+  cell_centre_stencil(view, x, base, w);
+  const int corners = view.dim == 3 ? 8 : 4;
+  for (int c = 0; c < corners; ++c) {
+    const int i = base[0] + (c & 1), j = base[1] + ((c >> 1) & 1), k = base[2] + ((c >> 2) & 1);
+    double phi = 0.0;
+    if (view.contains(i, j, k) && find_regional_phi(view.cell(i, j, k), region, &phi) && phi < 0)
+      return true;
+  }
+  return false;
+}
+
 // A new particle must lie near the particles it was fitted to, with a normal close to
 // theirs: a quadratic extrapolated a few cells off, or turned over at an under-resolved tip,
 // would plant particles where the region is not.
@@ -116,6 +132,13 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
         !interpolate_regional_phi(view, particles.region[p], x, &phi, g)) {
       keep[p] = 0;  // the particle left its region's band: the region no longer claims it
       ++stats.lost;
+      continue;
+    }
+    if (!region_seen_by_stencil(view, particles.region[p], x)) {
+      // A filament (or gap) thinner than a cell: the grid corrects the particles (paper
+      // 4.2.3), so the region gives up what its level set cannot hold.
+      keep[p] = 0;
+      ++stats.subcell;
       continue;
     }
     const double raw_correction = interpolate_correction(view, x);
@@ -230,14 +253,15 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
   stats.removed = grid.dim() == 2 ? remove_crowded<2>(grid, t, particles, region_count)
                                   : remove_crowded<3>(grid, t, particles, region_count);
   stats.particles = static_cast<long long>(particles.owned);
-  long long counts[5] = {stats.particles, stats.reseeded_cells, stats.removed, stats.lost,
-                         stats.disagreeing};
-  MPI_Allreduce(MPI_IN_PLACE, counts, 5, MPI_LONG_LONG, MPI_SUM, grid.comm());
+  long long counts[6] = {stats.particles, stats.reseeded_cells, stats.removed,
+                         stats.lost,      stats.disagreeing,    stats.subcell};
+  MPI_Allreduce(MPI_IN_PLACE, counts, 6, MPI_LONG_LONG, MPI_SUM, grid.comm());
   stats.particles = counts[0];
   stats.reseeded_cells = counts[1];
   stats.removed = counts[2];
   stats.lost = counts[3];
   stats.disagreeing = counts[4];
+  stats.subcell = counts[5];
   return stats;
 }
 

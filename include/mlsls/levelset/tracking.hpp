@@ -28,6 +28,7 @@ struct TrackingStats {
   long long removed = 0;         // particles removed as too close to a neighbour
   long long lost = 0;            // particles that left their region's band and were dropped
   long long disagreeing = 0;     // particles dropped where two regions disagree by over h/2
+  long long subcell = 0;         // particles dropped on a feature thinner than a cell
 };
 
 // Smallest cosine (60 degrees) between a particle's normal and the MLS normal fitted at it,
