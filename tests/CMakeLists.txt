@@ -39,6 +39,9 @@ mlsls_add_mpi_test(test_mls SOURCES mls/test_mls.cpp RANKS 1)
 mlsls_add_mpi_test(test_redistance SOURCES levelset/test_redistance.cpp)
 mlsls_add_mpi_test(test_surfaces SOURCES levelset/test_surfaces.cpp)
 mlsls_add_mpi_test(test_tracking SOURCES validation/test_tracking.cpp)
+# Zalesak's disk runs inputs/validation/zalesak.opts from the source tree.
+mlsls_add_mpi_test(test_zalesak SOURCES validation/test_zalesak.cpp)
+target_compile_definitions(test_zalesak PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The program as a user runs it: bad input must fail with a message naming the cause.
 add_subdirectory(cli)

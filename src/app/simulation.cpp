@@ -118,38 +118,56 @@ void Simulation::initialize() {
 }
 
 void Simulation::apply_prescribed_velocity(double t) {
+  const double start = MPI_Wtime();
   MLSLS_CALL(PetscLogStagePush(stage_prescribed_velocity_));
   set_prescribed_velocity(*grid_, parameters_, t, face_velocity_);
   MLSLS_CALL(PetscLogStagePop());
+  stage_seconds_.prescribed_velocity += MPI_Wtime() - start;
 }
 
 void Simulation::step() {
   // Velocity u_G for this step: the analytic field at t^{n+1/2} (midpoint rule) when one is
   // prescribed. The flow solver (5.1) slots in here when it lands.
+  const double start = MPI_Wtime();
   dt_ = compute_time_step();
   apply_prescribed_velocity(time_ + 0.5 * dt_);
   check_finite("prescribed_velocity");
   if (level_sets_) track_interfaces();
   time_ += dt_;
   ++step_;
+  stage_seconds_.step += MPI_Wtime() - start;
+}
+
+StageTimes Simulation::stage_times() const {
+  StageTimes worst = stage_seconds_;
+  double* fields[] = {&worst.prescribed_velocity, &worst.advect_particles, &worst.particles_to_grid,
+                      &worst.grid_to_particles,   &worst.write_output,     &worst.step};
+  double seconds[6];
+  for (int f = 0; f < 6; ++f) seconds[f] = *fields[f];
+  MPI_Allreduce(MPI_IN_PLACE, seconds, 6, MPI_DOUBLE, MPI_MAX, comm_);
+  for (int f = 0; f < 6; ++f) *fields[f] = seconds[f];
+  return worst;
 }
 
 void Simulation::track_interfaces() {
   const TrackingParameters& t = parameters_.tracking;
   // 4.2.1: particles move with u_G, then go to the ranks owning their new cells.
+  double start = MPI_Wtime();
   MLSLS_CALL(PetscLogStagePush(stage_advect_particles_));
   advect_particles(*grid_, face_velocity_, dt_, particles_);
   exchange_->migrate(particles_);
   MLSLS_CALL(PetscLogStagePop());
+  stage_seconds_.advect_particles += MPI_Wtime() - start;
+  start = MPI_Wtime();
   // 4.2.2: regional level sets from MLS fits (halo copies for fits near rank borders).
   MLSLS_CALL(PetscLogStagePush(stage_particles_to_grid_));
   exchange_->exchange_halo(particles_, tracking_halo_width(*grid_, t));
   tracking_stats_ = particles_to_grid(*grid_, t, particles_, static_cast<int>(regions_.size()),
                                       *level_sets_, chi_, phi_);
-  // phi_G in the region interiors: fast sweeping from the band (redistance.hpp).
-  redistance_interior(*grid_, phi_, t.band * grid_->h());
   check_finite("particles_to_grid");
   MLSLS_CALL(PetscLogStagePop());
+  stage_seconds_.particles_to_grid += MPI_Wtime() - start;
+  start = MPI_Wtime();
   // 4.2.3: particles back onto the grid's interface, reseeded.
   MLSLS_CALL(PetscLogStagePush(stage_grid_to_particles_));
   const TrackingStats correction =
@@ -159,14 +177,18 @@ void Simulation::track_interfaces() {
   tracking_stats_.reseeded_cells = correction.reseeded_cells;
   tracking_stats_.removed = correction.removed;
   tracking_stats_.lost = correction.lost;
+  tracking_stats_.disagreeing = correction.disagreeing;
+  tracking_stats_.subcell = correction.subcell;
   MLSLS_CALL(PetscLogStagePop());
+  stage_seconds_.grid_to_particles += MPI_Wtime() - start;
   if (monitor_tracking_) {
     const TrackingStats& s = tracking_stats_;
-    PetscPrintf(comm_,
-                "  tracking: band %lld  overlap %lld  vacuum %lld  fallback %lld  reseeded %lld  "
-                "removed %lld  lost %lld\n",
-                s.band_cells, s.overlap_cells, s.vacuum_cells, s.fallback_fits, s.reseeded_cells,
-                s.removed, s.lost);
+    PetscPrintf(
+        comm_,
+        "  tracking: band %lld  overlap %lld  vacuum %lld  fallback %lld  beyond_edge %lld  "
+        "reseeded %lld  removed %lld  lost %lld  disagreeing %lld  subcell %lld\n",
+        s.band_cells, s.overlap_cells, s.vacuum_cells, s.fallback_fits, s.beyond_edge,
+        s.reseeded_cells, s.removed, s.lost, s.disagreeing, s.subcell);
   }
 }
 
@@ -214,7 +236,12 @@ void Simulation::run() {
     if ((p.output_every > 0 && step_ % p.output_every == 0) || last) write_output();
     if ((p.checkpoint_every > 0 && step_ % p.checkpoint_every == 0) || last) write_checkpoint_now();
   }
-  if (step_ == first_step) write_checkpoint_now();
+  // Nothing left to step (a restart at the end, or a caller that stepped itself): the last
+  // output and checkpoint are still written.
+  if (step_ == first_step) {
+    write_output();
+    write_checkpoint_now();
+  }
   PetscPrintf(comm_, "mlsls: done, %d steps to t = %g s in %.2f s\n",
               static_cast<int>(step_ - first_step), time_, MPI_Wtime() - start_wall);
 }

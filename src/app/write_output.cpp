@@ -58,6 +58,7 @@ void Simulation::update_derived_fields() {
 
 void Simulation::write_output() {
   if (last_output_step_ == step_ && !field_writer_->history().empty()) return;
+  const double start = MPI_Wtime();
   MLSLS_CALL(PetscLogStagePush(stage_write_output_));
   update_derived_fields();
   field_writer_->write(step_, time_, {chi_, phi_, pressure_, density_}, {cell_velocity_});
@@ -87,10 +88,12 @@ void Simulation::write_output() {
   }
   last_output_step_ = step_;
   MLSLS_CALL(PetscLogStagePop());
+  stage_seconds_.write_output += MPI_Wtime() - start;
 }
 
 void Simulation::write_checkpoint_now() {
   if (last_checkpoint_step_ == step_) return;
+  const double start = MPI_Wtime();
   MLSLS_CALL(PetscLogStagePush(stage_write_output_));
   CheckpointState state;
   state.step = step_;
@@ -106,6 +109,7 @@ void Simulation::write_checkpoint_now() {
   write_checkpoint(*grid_, parameters_.output_dir, state);
   last_checkpoint_step_ = step_;
   MLSLS_CALL(PetscLogStagePop());
+  stage_seconds_.write_output += MPI_Wtime() - start;
 }
 
 }  // namespace mlsls

@@ -1,13 +1,16 @@
 // mlsls-bench: accuracy against cost, one JSON object per line plus a short table.
 //   mlsls-bench curvature [-dims 2,3] [-d_over_h_2d 12.8,25.6] [-backend cpu|gpu] ...
-// Cases join as the stages they measure land (tracking, flow, rising bubbles).
+//   mpirun -n 2 mlsls-bench tracking -cases zalesak,four_regions [-grid_cells 100,200] ...
+// Cases join as the stages they measure land (flow, rising bubbles next).
 #include <petscsys.h>
 
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <string>
 
 #include "mlsls/mls/curvature_bench.hpp"
+#include "tracking_bench.hpp"
 
 namespace {
 
@@ -18,7 +21,50 @@ const char kUsage[] =
     "              ellipses/ellipsoids at D/h 6.4 ... 102.4 (VALIDATION.md 'curvature').\n"
     "              options: -dims -d_over_h_2d -d_over_h_3d -shapes -normal_noise\n"
     "              -tangential_jitter -spacing_over_h -r_mls -passes -band_over_h\n"
-    "              -ellipse_aspect -samples_2d -samples_3d -seed -backend cpu|gpu -table 0|1\n";
+    "              -ellipse_aspect -samples_2d -samples_3d -seed -backend cpu|gpu -table 0|1\n"
+    "  tracking    interface tracking under prescribed velocities (VALIDATION.md 'Geometry'),\n"
+    "              run from the repository root, on any number of ranks. One JSON line per\n"
+    "              case and resolution: volume_change (area in 2D, relative; the region\n"
+    "              table's smoothed volume, and sharp_volume_change of phi < 0), l1_shape_error\n"
+    "              (symmetric difference with the exact final shape / its initial perimeter;\n"
+    "              null where the exact shape is unknown), worst_vacuum/worst_overlap cells of\n"
+    "              any step, particles, and s_per_step of each stage (largest over ranks):\n"
+    "              advect_particles, particles_to_grid (with redistance), grid_to_particles,\n"
+    "              write_output (every output of the run, the first and last included),\n"
+    "              total.\n"
+    "              -cases LIST     zalesak (inputs/validation/zalesak.opts, one turn),\n"
+    "                              single_vortex (T = 8), enright (3D, 100^3: hours on a\n"
+    "                              laptop, so only when named), four_regions (touching disks,\n"
+    "                              one turn), regions (n disks of one total perimeter in solid\n"
+    "                              rotation, per n of -region_counts: cost against the number\n"
+    "                              of regions at equal interface length; 512^2, 20 steps)\n"
+    "                              [zalesak,single_vortex,four_regions,regions]\n"
+    "              -grid_cells LIST cells per direction [each input's own]\n"
+    "              -max_steps N    step limit [none; regions 20]\n"
+    "              -end_time T     end time (s) [the input's: a whole period]\n"
+    "              -output_every N steps between outputs [the input's]\n"
+    "              -region_counts LIST  square numbers [4,64]\n"
+    "              -inputs DIR [inputs/validation]  -output_dir DIR [output/bench_tracking]\n"
+    "              -table 0|1\n";
+
+int tracking(int argc, char** argv) {
+  mlsls::bench::TrackingBenchOptions options;
+  std::string error;
+  if (!mlsls::bench::parse_tracking_bench_args(argc, argv, options, error)) {
+    PetscFPrintf(PETSC_COMM_WORLD, stderr, "mlsls-bench tracking: %s\n%s", error.c_str(), kUsage);
+    return 2;
+  }
+  try {
+    return mlsls::bench::run_tracking_bench(options, stdout);
+  } catch (const std::exception& e) {
+    int rank = 0;
+    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+    std::fprintf(stderr, "mlsls-bench tracking: error on rank %d: %s\n", rank, e.what());
+    std::fflush(stderr);
+    MPI_Abort(PETSC_COMM_WORLD, 3);
+  }
+  return 3;
+}
 
 int curvature(int argc, char** argv) {
   mlsls::mls::CurvatureBenchOptions options;
@@ -45,6 +91,8 @@ int main(int argc, char** argv) {
   int status = 2;
   if (which == "curvature") {
     status = curvature(argc - 2, argv + 2);
+  } else if (which == "tracking") {
+    status = tracking(argc - 2, argv + 2);
   } else {
     std::fprintf(stderr, "mlsls-bench: unknown case '%s'\n%s", which.c_str(), kUsage);
   }

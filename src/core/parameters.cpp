@@ -79,6 +79,7 @@ const char* const kNumericOptions[] = {"-dim",
                                        "-scene_box_velocities",
                                        "-scene_spheres",
                                        "-scene_sphere_velocities",
+                                       "-scene_sphere_cuts",
                                        "-scene_bubbles",
                                        "-scene_seed",
                                        "-scene_radius_min",
@@ -191,9 +192,11 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
                                 kVelocityNames, 4, kVelocityNames[index], &index, nullptr));
     p.prescribed_velocity = static_cast<PrescribedVelocity>(index);
   }
-  PetscCall(PetscOptionsReal("-vortex_period",
-                             "Period T of the single vortex and Enright fields (s)", nullptr,
-                             p.vortex_period, &p.vortex_period, nullptr));
+  PetscCall(PetscOptionsReal(
+      "-vortex_period",
+      "Period T of the prescribed velocity: single vortex and Enright fields, one turn of "
+      "solid_rotation (s)",
+      nullptr, p.vortex_period, &p.vortex_period, nullptr));
   // Scene.
   {
     PetscInt index = static_cast<PetscInt>(s.preset);
@@ -217,6 +220,10 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
                        s.sphere_phase));
   PetscCall(read_real_list(PetscOptionsObject, "-scene_sphere_velocities",
                            "Initial sphere velocities vx,vy[,vz],... (m/s)", s.sphere_velocities));
+  PetscCall(read_real_list(PetscOptionsObject, "-scene_sphere_cuts",
+                           "Boxes lo_x,lo_y[,lo_z],hi_x,hi_y[,hi_z],... cut out of every sphere of "
+                           "-scene_spheres they meet, e.g. Zalesak's slot (m)",
+                           s.sphere_cuts));
   {
     char path[PETSC_MAX_PATH_LEN] = "";
     PetscBool set = PETSC_FALSE;
@@ -350,6 +357,13 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
               s.sphere_velocities.size() == s.spheres.size() / (p.dim + 1) * p.dim,
           "-scene_sphere_velocities: need dim values for each of the " +
               std::to_string(s.spheres.size() / (p.dim + 1)) + " spheres");
+  require(s.sphere_cuts.size() % (2 * p.dim) == 0,
+          "-scene_sphere_cuts: need 2*dim = " + std::to_string(2 * p.dim) +
+              " values per box (lo_x,lo_y" + (p.dim == 3 ? ",lo_z" : "") + ",hi_x,hi_y" +
+              (p.dim == 3 ? ",hi_z" : "") + "), got " + std::to_string(s.sphere_cuts.size()) +
+              " (" + describe(s.sphere_cuts) + ")");
+  require(s.sphere_cuts.empty() || !s.spheres.empty(),
+          "-scene_sphere_cuts: cuts apply to the spheres of -scene_spheres, and none is given");
   require(s.bubbles >= 0, "-scene_bubbles: must be >= 0");
   require(!pack_option_set || s.preset == ScenePreset::random_pack,
           "-scene_bubbles, -scene_seed, -scene_radius_min/max apply to -scene random_pack only");

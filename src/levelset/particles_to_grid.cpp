@@ -264,8 +264,11 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
       correction[c] = mean;
       for (int s = 0; s < kMaxSlots; ++s)
         if (cell[2 * s] != kNoRegion) cell[2 * s + 1] -= mean;
-    } else if (cell[1] > 0.5 * h) {
-      ++stats.vacuum_cells;  // outside the only region tracked here
+    } else if (cell[1] > 0.5 * h && cell[1] < (t.band - 1.0) * h) {
+      // Outside the only region tracked here, although the region across its surface would
+      // be within the band too. At the band's outer edge (phi_i near r_N) the other region's
+      // value just missed the band instead: not a vacuum.
+      ++stats.vacuum_cells;
     }
     if (cell[1] <= 0.0 && (cell[0] == chi_array[c] || neighbour_was(c, cell[0]))) {
       chi_array[c] = cell[0];

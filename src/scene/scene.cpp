@@ -82,6 +82,47 @@ void check_inside_domain(const Primitive& s, const Parameters& p) {
                      std::to_string(p.upper[s.axis]) + ")");
 }
 
+// -scene_sphere_cuts: each box is removed from every sphere of -scene_spheres (`spheres`) it
+// meets. A box outside the domain, empty, meeting no sphere or swallowing one whole is an
+// input error.
+void add_sphere_cuts(const Parameters& p, std::vector<Primitive>& spheres) {
+  const int dim = static_cast<int>(p.dim);
+  const std::vector<double>& values = p.scene.sphere_cuts;
+  const double tolerance = 1e-12 * (p.upper[0] - p.lower[0]);
+  for (size_t b = 0; b < values.size() / (2 * dim); ++b) {
+    CutBox cut;
+    for (int d = 0; d < dim; ++d) {
+      cut.lower[d] = values[2 * dim * b + d];
+      cut.upper[d] = values[2 * dim * b + dim + d];
+    }
+    const std::string name = "-scene_sphere_cuts: box " + std::to_string(b + 1) + " " +
+                             point_text(cut.lower, dim) + " - " + point_text(cut.upper, dim);
+    for (int d = 0; d < dim; ++d) {
+      if (!(cut.upper[d] > cut.lower[d]))
+        throw InputError(name + " is empty in direction " + std::to_string(d) + " (give lo_x,lo_y" +
+                         (dim == 3 ? ",lo_z" : "") + " then hi_x,hi_y" + (dim == 3 ? ",hi_z" : "") +
+                         ")");
+      if (cut.lower[d] < p.lower[d] - tolerance || cut.upper[d] > p.upper[d] + tolerance)
+        throw InputError(name + " falls outside the domain " + point_text(p.lower, dim) + " - " +
+                         point_text(p.upper, dim) + " in direction " + std::to_string(d));
+    }
+    bool meets_a_sphere = false;
+    for (Primitive& sphere : spheres) {
+      // The box meets the ball when its nearest point is closer than r to the centre.
+      if (!(box_signed_distance(cut.lower, cut.upper, sphere.centre, dim) < sphere.radius))
+        continue;
+      bool swallowed = true;
+      for (int d = 0; d < dim; ++d)
+        swallowed = swallowed && cut.lower[d] <= sphere.centre[d] - sphere.radius &&
+                    sphere.centre[d] + sphere.radius <= cut.upper[d];
+      if (swallowed) throw InputError(name + " removes all of " + sphere.label);
+      sphere.cuts.push_back(cut);
+      meets_a_sphere = true;
+    }
+    if (!meets_a_sphere) throw InputError(name + " meets no sphere of -scene_spheres");
+  }
+}
+
 }  // namespace
 
 Scene make_scene(const Parameters& p) {
@@ -118,6 +159,7 @@ Scene make_scene(const Parameters& p) {
     add_four_bubbles(p, bubbles);
     spheres = bubbles.primitives;
   }
+  std::vector<Primitive> listed_spheres;  // of -scene_spheres, which -scene_sphere_cuts cut
   for (size_t s = 0; s < o.spheres.size() / (dim + 1); ++s) {
     Primitive sphere;
     sphere.kind = Primitive::Kind::sphere;
@@ -129,8 +171,10 @@ Scene make_scene(const Parameters& p) {
     sphere.label = "sphere " + std::to_string(s + 1) + " of -scene_spheres";
     if (!(sphere.radius > 0))
       throw InputError("-scene_spheres: " + sphere.label + " has radius <= 0");
-    spheres.push_back(sphere);
+    listed_spheres.push_back(sphere);
   }
+  add_sphere_cuts(p, listed_spheres);
+  spheres.insert(spheres.end(), listed_spheres.begin(), listed_spheres.end());
   if (!o.sphere_file.empty()) {
     const std::vector<Primitive> listed = read_sphere_file(o.sphere_file, dim, o.sphere_phase);
     spheres.insert(spheres.end(), listed.begin(), listed.end());
@@ -147,7 +191,8 @@ Scene make_scene(const Parameters& p) {
   for (const Primitive& s : scene.primitives) check_inside_domain(s, p);
 
   // Spheres may touch other primitives but not each other: two bubbles in one place is not
-  // a scene. Checked through the same buckets the level set uses.
+  // a scene. Checked through the same buckets the level set uses, on whole spheres (a cut
+  // does not make room for another sphere).
   std::vector<const Primitive*> sphere_list;
   for (const Primitive& s : scene.primitives)
     if (s.kind == Primitive::Kind::sphere) sphere_list.push_back(&s);
@@ -280,63 +325,96 @@ void build_scene(const Scene& scene, const Parameters& p, const Grid& grid, Regi
 
 namespace mlsls {
 
-void initial_regional_level_sets(const Scene& scene, const Grid& grid, double band,
-                                 RegionalLevelSets& level_sets) {
-  const int dim = grid.dim();
-  std::vector<const Primitive*> spheres;
-  std::vector<size_t> sphere_primitive, others;
-  for (size_t i = 0; i < scene.primitives.size(); ++i) {
-    if (scene.primitives[i].kind == Primitive::Kind::sphere) {
-      spheres.push_back(&scene.primitives[i]);
-      sphere_primitive.push_back(i);
-    } else {
-      others.push_back(i);
+namespace {
+
+// The regions' exact signed distances at a point, from the primitives near it: region k
+// (primitive k-1) is P_k minus the later primitives, phi_k = max(d_k, -d_l, ...), and the
+// ambient region 0 is the domain minus every primitive. Box faces on the walls do not count.
+class RegionDistances {
+ public:
+  RegionDistances(const Scene& scene, const Grid& grid)
+      : scene_(scene),
+        grid_(grid),
+        index_(spheres_of(scene, sphere_primitive_, others_), grid.dim(), grid.lower(),
+               grid.upper()) {}
+
+  // (region, phi) for every region with |phi| < reach at x.
+  void at(const std::array<double, 3>& x, double reach,
+          std::vector<std::pair<int, double>>& out) const {
+    out.clear();
+    near_ = others_;
+    index_.visit_near(x, reach, [&](int s) { near_.push_back(sphere_primitive_[s]); });
+    std::sort(near_.begin(), near_.end());
+    near_.erase(std::unique(near_.begin(), near_.end()), near_.end());
+    distance_.resize(near_.size());
+    for (size_t m = 0; m < near_.size(); ++m)
+      distance_[m] = boundary_distance(scene_.primitives[near_[m]], x);
+    for (size_t m = 0; m < near_.size(); ++m) {
+      double phi = distance_[m];
+      for (size_t l = m + 1; l < near_.size(); ++l) phi = std::max(phi, -distance_[l]);
+      if (std::fabs(phi) < reach) out.emplace_back(static_cast<int>(near_[m]) + 1, phi);
     }
+    double phi0 = -std::numeric_limits<double>::infinity();
+    for (size_t m = 0; m < near_.size(); ++m) phi0 = std::max(phi0, -distance_[m]);
+    if (near_.empty()) phi0 = -reach;
+    if (std::fabs(phi0) < reach) out.emplace_back(0, phi0);
   }
-  const SphereIndex index(spheres, dim, grid.lower(), grid.upper());
-  const double tolerance = 1e-12 * grid.h();
-  // Signed distance of primitive P as a region boundary: inside a box only its faces off
-  // the walls count.
-  auto boundary_distance = [&](const Primitive& s, const std::array<double, 3>& x) {
-    const double d = s.signed_distance(x, dim);
-    if (s.kind != Primitive::Kind::box || d > 0) return d;
+
+ private:
+  static std::vector<const Primitive*> spheres_of(const Scene& scene, std::vector<size_t>& index,
+                                                  std::vector<size_t>& others) {
+    std::vector<const Primitive*> spheres;
+    for (size_t i = 0; i < scene.primitives.size(); ++i) {
+      if (scene.primitives[i].kind == Primitive::Kind::sphere) {
+        spheres.push_back(&scene.primitives[i]);
+        index.push_back(i);
+      } else {
+        others.push_back(i);
+      }
+    }
+    return spheres;
+  }
+
+  // Signed distance of primitive P as a region boundary: inside a box only its faces off the
+  // walls count.
+  double boundary_distance(const Primitive& p, const std::array<double, 3>& x) const {
+    const double d = p.signed_distance(x, grid_.dim());
+    if (p.kind != Primitive::Kind::box || d > 0) return d;
+    const double tolerance = 1e-12 * grid_.h();
     double inside = std::numeric_limits<double>::infinity();
-    for (int a = 0; a < dim; ++a) {
-      if (s.lower[a] > grid.lower()[a] + tolerance) inside = std::min(inside, x[a] - s.lower[a]);
-      if (s.upper[a] < grid.upper()[a] - tolerance) inside = std::min(inside, s.upper[a] - x[a]);
+    for (int a = 0; a < grid_.dim(); ++a) {
+      if (p.lower[a] > grid_.lower()[a] + tolerance) inside = std::min(inside, x[a] - p.lower[a]);
+      if (p.upper[a] < grid_.upper()[a] - tolerance) inside = std::min(inside, p.upper[a] - x[a]);
     }
     return -inside;
-  };
+  }
+
+  const Scene& scene_;
+  const Grid& grid_;
+  std::vector<size_t> sphere_primitive_, others_;
+  SphereIndex index_;
+  mutable std::vector<size_t> near_;
+  mutable std::vector<double> distance_;
+};
+
+}  // namespace
+
+void initial_regional_level_sets(const Scene& scene, const Grid& grid, double band,
+                                 RegionalLevelSets& level_sets) {
+  const RegionDistances distances(scene, grid);
   const int slots = level_sets.slots();
   PetscScalar* a = nullptr;
   MLSLS_CALL(VecGetArray(level_sets.global(), &a));
   const CellRange& r = grid.owned();
   PetscInt local = 0;
-  std::vector<size_t> near;  // primitive indices that may matter at this cell
+  std::vector<std::pair<int, double>> near;
   for (PetscInt k = r.begin[2]; k < r.end[2]; ++k)
     for (PetscInt j = r.begin[1]; j < r.end[1]; ++j)
       for (PetscInt i = r.begin[0]; i < r.end[0]; ++i, ++local) {
-        const std::array<double, 3> x = grid.cell_centre(i, j, k);
         double* cell = &a[local * kSlotDofs];
         clear_slots(cell);
-        near = others;
-        index.visit_near(x, band, [&](int s) { near.push_back(sphere_primitive[s]); });
-        std::sort(near.begin(), near.end());
-        near.erase(std::unique(near.begin(), near.end()), near.end());
-        std::vector<double> distance(near.size());
-        for (size_t m = 0; m < near.size(); ++m)
-          distance[m] = boundary_distance(scene.primitives[near[m]], x);
-        // Region k (primitive near[m]) = P_k minus the later primitives.
-        for (size_t m = 0; m < near.size(); ++m) {
-          double phi = distance[m];
-          for (size_t l = m + 1; l < near.size(); ++l) phi = std::max(phi, -distance[l]);
-          if (std::fabs(phi) < band) insert_slot(cell, slots, static_cast<int>(near[m]) + 1, phi);
-        }
-        // The ambient region 0 = the domain minus every primitive.
-        double phi0 = -std::numeric_limits<double>::infinity();
-        for (size_t m = 0; m < near.size(); ++m) phi0 = std::max(phi0, -distance[m]);
-        if (near.empty()) phi0 = -band;
-        if (std::fabs(phi0) < band) insert_slot(cell, slots, 0, phi0);
+        distances.at(grid.cell_centre(i, j, k), band, near);
+        for (const auto& [region, phi] : near) insert_slot(cell, slots, region, phi);
       }
   MLSLS_CALL(VecRestoreArray(level_sets.global(), &a));
   level_sets.update_ghosts();

@@ -26,6 +26,10 @@ mlsls_cli_error(malformed_sphere_file "bad_spheres.csv:2: expected" -scene primi
                 -scene_sphere_file ${CLI_DIR}/bad_spheres.csv)
 mlsls_cli_error(scene_outside_domain "sphere 1 of -scene_spheres falls outside the domain"
                 -scene primitives -scene_spheres 0.95,0.5,0.1)
+mlsls_cli_error(sphere_cuts_count "-scene_sphere_cuts: need 2.dim = 4 values per box" -scene primitives
+                -scene_spheres 0.5,0.75,0.15 -scene_sphere_cuts 0.475,0.6,0.525)
+mlsls_cli_error(sphere_cut_outside_domain "-scene_sphere_cuts: box 1 .* falls outside the domain"
+                -scene primitives -scene_spheres 0.5,0.75,0.15 -scene_sphere_cuts 0.475,0.6,0.525,1.2)
 mlsls_cli_error(overlapping_bubbles "overlap" -scene primitives -scene_spheres 0.4,0.5,0.1,0.45,0.5,0.1)
 mlsls_cli_error(missing_restart "-restart: cannot open" -restart ${CLI_DIR}/nothere.h5)
 

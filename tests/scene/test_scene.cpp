@@ -209,6 +209,85 @@ TEST(Scene, ScenesThatCannotBeBuilt) {
   EXPECT_EQ(input_error("-scene primitives -scene_spheres 0.3,0.5,0.1,0.7,0.5,0.1"), "");
 }
 
+TEST(Scene, SlottedDiskIsTheDiskMinusTheBox) {
+  // Zalesak's disk on the unit square: r 0.15 at (0.5, 0.75), slot x in [0.475, 0.525] from
+  // the bottom of the disk up to y = 0.85.
+  const int n = 80;
+  const SceneFields f = build(
+      "-grid_cells 80 -scene primitives -scene_spheres 0.5,0.75,0.15 "
+      "-scene_sphere_cuts 0.475,0.6,0.525,0.85",
+      PETSC_COMM_WORLD);
+  ASSERT_EQ(f.regions, 2u);
+  const double h = 1.0 / n, r = 0.15;
+  // The boundary, densely sampled: the arc outside the slot and the slot's edges inside the
+  // disk, for the true distance from the ambient side.
+  std::vector<std::array<double, 2>> boundary;
+  auto in_slot = [](double x, double y) { return x > 0.475 && x < 0.525 && y > 0.6 && y < 0.85; };
+  auto in_disk = [&](double x, double y) { return std::hypot(x - 0.5, y - 0.75) < r; };
+  for (int m = 0; m < 5000; ++m) {
+    const double a = 2 * M_PI * (m + 0.5) / 5000;
+    const double x = 0.5 + r * std::cos(a), y = 0.75 + r * std::sin(a);
+    if (!in_slot(x, y)) boundary.push_back({x, y});
+    const double t = (m + 0.5) / 5000;
+    const std::array<double, 2> edges[3] = {
+        {0.475, 0.6 + 0.25 * t}, {0.525, 0.6 + 0.25 * t}, {0.475 + 0.05 * t, 0.85}};
+    for (const auto& e : edges)
+      if (in_disk(e[0], e[1])) boundary.push_back(e);
+  }
+  double worst_inside = 0.0, worst_excess = 0.0;
+  int slot_cells = 0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double x = (i + 0.5) * h, y = (j + 0.5) * h;
+      const bool inside = in_disk(x, y) && !in_slot(x, y);
+      ASSERT_EQ(f.chi[j * n + i], inside ? 1 : 0) << "cell " << i << "," << j;
+      if (in_disk(x, y) && in_slot(x, y)) ++slot_cells;
+      if (inside) {
+        // Exact inside: the nearer of the circle and the slot.
+        const double dx = std::max({0.475 - x, x - 0.525, 0.0});
+        const double dy = std::max({0.6 - y, y - 0.85, 0.0});
+        const double expected = -std::min(r - std::hypot(x - 0.5, y - 0.75), std::hypot(dx, dy));
+        worst_inside = std::max(worst_inside, std::fabs(f.phi[j * n + i] - expected));
+      } else if (f.phi[j * n + i] > -0.1) {
+        // Outside, a lower bound on the true distance (exact away from the slot's mouth);
+        // sampling the boundary can only overestimate the true distance.
+        double nearest = 1e300;
+        for (const auto& b : boundary) nearest = std::min(nearest, std::hypot(x - b[0], y - b[1]));
+        worst_excess = std::max(worst_excess, -f.phi[j * n + i] - nearest);
+      }
+    }
+  EXPECT_EQ(slot_cells, 4 * 20);  // the slot, 0.05 x 0.25 at h = 1/80: 4 x 20 cell centres
+  EXPECT_LT(worst_inside, 1e-14);
+  EXPECT_LE(worst_excess, 1e-15);
+  check_rank_independence(
+      "-grid_cells 40 -scene primitives -scene_spheres 0.5,0.75,0.15 "
+      "-scene_sphere_cuts 0.475,0.6,0.525,0.85");
+}
+
+TEST(Scene, SphereCutsThatCannotBeBuilt) {
+  const std::string disk = "-scene primitives -scene_spheres 0.5,0.75,0.15 -scene_sphere_cuts ";
+  auto says = [&](const std::string& options, const std::string& text) {
+    const std::string message = input_error(options);
+    EXPECT_NE(message.find(text), std::string::npos) << options << ": " << message;
+  };
+  says(disk + "0.475,0.6,0.525", "-scene_sphere_cuts: need 2*dim = 4 values per box");
+  says(
+      "-dim 3 -grid_cells 16 -scene primitives -scene_spheres 0.5,0.5,0.5,0.2 "
+      "-scene_sphere_cuts 0.45,0.3,0.55,0.6",
+      "-scene_sphere_cuts: need 2*dim = 6 values per box");
+  says(disk + "0.475,0.6,0.525,1.2", "-scene_sphere_cuts: box 1");
+  says(disk + "0.475,0.6,0.525,1.2", "falls outside the domain");
+  says(disk + "0.525,0.6,0.475,0.85", "is empty in direction 0");
+  says(disk + "0.475,0.6,0.525,0.85,0.1,0.1,0.2,0.2",
+       "box 2 (0.1, 0.1) - (0.2, 0.2) meets no sphere");
+  says(disk + "0.3,0.55,0.7,0.95", "removes all of sphere 1 of -scene_spheres");
+  says("-scene primitives -scene_sphere_cuts 0.1,0.1,0.2,0.2", "none is given");
+  EXPECT_EQ(input_error(disk + "0.475,0.6,0.525,0.85"), "");
+  EXPECT_EQ(input_error("-dim 3 -grid_cells 16 -scene primitives -scene_spheres 0.5,0.5,0.5,0.2 "
+                        "-scene_sphere_cuts 0.45,0.3,0.45,0.55,0.6,0.55"),
+            "");
+}
+
 TEST(Scene, RegionSmallerThanACellIsRejected) {
   // A sphere of radius h/10 centred on a grid node contains no cell centre.
   const Parameters p = testing::parameters_from(

@@ -57,9 +57,7 @@ TEST(Tracking, DiskInSolidRotationKeepsItsArea) {
   ASSERT_EQ(r.final_volume.size(), 2u);
   EXPECT_LT(relative_change(r, 1), 2e-3);  // VALIDATION.md: Zalesak bar 0.5%
   EXPECT_EQ(r.worst_overlap, 0);
-  // Issue 4's bar is zero; a single cell where both regions' fits miss by more than h/2
-  // still appears now and then (see the issue notes), so at most one is tolerated for now.
-  EXPECT_LE(r.worst_vacuum, 1);
+  EXPECT_EQ(r.worst_vacuum, 0);  // issue 4's bar
   EXPECT_GT(r.particles, 500);
   // The extracted surface's length (regions.csv "area") is the circle's, 2 pi r, within 1%.
   EXPECT_NEAR(r.final_area[1], 2 * M_PI * 0.15, 0.01 * 2 * M_PI * 0.15);
@@ -77,9 +75,7 @@ TEST(Tracking, FourTouchingRegionsRotateWithoutVacuumOrOverlap) {
   ASSERT_EQ(r.final_volume.size(), 5u);
   for (size_t region = 1; region < 5; ++region) EXPECT_LT(relative_change(r, region), 1e-2);
   EXPECT_EQ(r.worst_overlap, 0);
-  // Issue 4 asks for zero vacuum cells too; the cusps between four touching disks still show
-  // up to 8 cells where no region's fit claims the cell by h/2 (printed here, open in issue 4).
-  std::printf("four touching regions: worst step had %lld vacuum cells\n", r.worst_vacuum);
+  EXPECT_EQ(r.worst_vacuum, 0);  // issue 4's bar, cusps included
 }
 
 TEST(Tracking, SingleVortexEarlyStretchKeepsAreaOnAnyRankCount) {

@@ -18,6 +18,17 @@
 
 namespace mlsls {
 
+// Wall-clock seconds spent in each stage since the Simulation was made (mlsls-bench reads
+// them). The stages are those of step() and the PETSc log stages of the same names.
+struct StageTimes {
+  double prescribed_velocity = 0.0;
+  double advect_particles = 0.0;
+  double particles_to_grid = 0.0;  // with the interior redistance of phi_G
+  double grid_to_particles = 0.0;
+  double write_output = 0.0;  // fields, surfaces, particles, region rows and checkpoints
+  double step = 0.0;          // whole calls of step()
+};
+
 class Simulation {
  public:
   Simulation(MPI_Comm comm, const Parameters& parameters);
@@ -31,6 +42,10 @@ class Simulation {
   void run();
   // One time step of the pipeline.
   void step();
+  // Writes the fields, particles, surfaces and region rows of the current step and refreshes
+  // the region table (once per step; a second call writes nothing). For callers that drive
+  // step() themselves; run() writes on its own.
+  void write_output();
 
   const Grid& grid() const { return *grid_; }
   const RegionTable& regions() const { return regions_; }
@@ -41,6 +56,8 @@ class Simulation {
   const Particles& particles() const { return particles_; }
   RegionalLevelSets* level_sets() const { return level_sets_.get(); }
   const TrackingStats& tracking_stats() const { return tracking_stats_; }
+  // Seconds per stage so far, the largest over the ranks for each stage (collective).
+  StageTimes stage_times() const;
   double time() const { return time_; }
   PetscInt step_index() const { return step_; }
   // True when some enabled stage changes the state (false until the tracker or the flow
@@ -52,7 +69,6 @@ class Simulation {
   double compute_time_step() const;          // time_step.cpp
   void apply_prescribed_velocity(double t);  // simulation.cpp (flow/prescribed_velocity)
   void track_interfaces();                   // simulation.cpp: paper 4.2.1-4.2.3 in order
-  void write_output();                       // write_output.cpp
   void write_checkpoint_now();               // write_output.cpp
   void update_derived_fields();              // write_output.cpp: density, cell velocity
   void check_finite(const char* stage) const;
@@ -89,6 +105,7 @@ class Simulation {
   PetscLogStage stage_setup_ = 0, stage_prescribed_velocity_ = 0, stage_write_output_ = 0;
   PetscLogStage stage_advect_particles_ = 0, stage_particles_to_grid_ = 0;
   PetscLogStage stage_grid_to_particles_ = 0;
+  StageTimes stage_seconds_;  // this rank's
 };
 
 }  // namespace mlsls

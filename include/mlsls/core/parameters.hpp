@@ -29,6 +29,8 @@ struct SceneParameters {
   std::vector<double> spheres;         // centre..., radius per sphere (dim+1 values), m
   Phase sphere_phase = Phase::gas;
   std::vector<double> sphere_velocities;  // initial velocity per sphere (dim values), m/s
+  std::vector<double> sphere_cuts;        // boxes lo..., hi... (2*dim values each) cut out of
+                                          // every sphere of `spheres` they meet, m
   std::string sphere_file;                // CSV: x,y[,z],r[,phase[,vx,vy[,vz]]]
   PetscInt bubbles = 100;                 // random_pack: number of bubbles
   PetscInt seed = 1;                      // random_pack: generator seed
@@ -62,7 +64,7 @@ struct Parameters {
   double gas_density = 1.2;                         // kg/m^3
   double surface_tension = 0.0728;                  // N/m, liquid-gas; a gas-gas film carries 2x
   PrescribedVelocity prescribed_velocity = PrescribedVelocity::none;
-  double vortex_period = 8.0;         // s; single vortex period T
+  double vortex_period = 8.0;         // s; period T of the prescribed velocity (a turn)
   std::string output_dir = "output";  // output directory
   PetscInt output_every = 10;         // steps between field outputs; 0: first and last only
   PetscInt checkpoint_every = 0;      // steps between checkpoints; 0: none but the last

@@ -1,6 +1,7 @@
 // Scene primitives and their signed distance functions (negative inside).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -10,12 +11,33 @@
 
 namespace mlsls {
 
+// Signed distance from x to the axis-aligned box [lower, upper], negative inside: exact
+// outside (distance to the nearest point) and inside (distance to the nearest face).
+inline double box_signed_distance(const std::array<double, 3>& lower,
+                                  const std::array<double, 3>& upper,
+                                  const std::array<double, 3>& x, int dim) {
+  double outside2 = 0.0, inside = -1e300;
+  for (int d = 0; d < dim; ++d) {
+    const double q = std::max(lower[d] - x[d], x[d] - upper[d]);
+    if (q > 0) outside2 += q * q;
+    inside = std::max(inside, q);
+  }
+  return outside2 > 0 ? std::sqrt(outside2) : inside;
+}
+
+// A box cut out of a sphere (-scene_sphere_cuts), e.g. the slot of Zalesak's disk.
+struct CutBox {
+  std::array<double, 3> lower = {0, 0, 0};
+  std::array<double, 3> upper = {0, 0, 0};
+};
+
 struct Primitive {
   enum class Kind { sphere, box, half_space };
   Kind kind = Kind::sphere;
   Phase phase = Phase::gas;
   std::array<double, 3> centre = {0, 0, 0};    // sphere
   double radius = 0.0;                         // sphere
+  std::vector<CutBox> cuts;                    // sphere: boxes removed from it
   std::array<double, 3> lower = {0, 0, 0};     // box
   std::array<double, 3> upper = {0, 0, 0};     // box
   int axis = 1;                                // half space: the region x[axis] < height
@@ -25,24 +47,27 @@ struct Primitive {
 
   // Signed distance from x: negative inside, exact for spheres and half spaces, exact
   // outside and inside for boxes. `dim` 2 ignores the third coordinate.
+  //
+  // A sphere S with cuts B_1..B_m is S minus their union: d = max(d_S, -d_B1, ..., -d_Bm).
+  // Inside it this is exact: -d is the least of the distances to S's outside and to each
+  // box. Outside it is a lower bound, exact except near the mouth of a cut, where the point
+  // it measures to is not on the region's boundary: inside the cut, where the nearest box
+  // face lies outside S (Zalesak's slot: its open bottom face), and outside S, where the
+  // nearest point of S was cut away. The zero set is exact everywhere.
   double signed_distance(const std::array<double, 3>& x, int dim) const {
     switch (kind) {
       case Kind::sphere: {
         double r2 = 0.0;
         for (int d = 0; d < dim; ++d) r2 += (x[d] - centre[d]) * (x[d] - centre[d]);
-        return std::sqrt(r2) - radius;
+        double distance = std::sqrt(r2) - radius;
+        for (const CutBox& cut : cuts)
+          distance = std::max(distance, -box_signed_distance(cut.lower, cut.upper, x, dim));
+        return distance;
       }
       case Kind::half_space:
         return x[axis] - height;
-      case Kind::box: {
-        double outside2 = 0.0, inside = -1e300;
-        for (int d = 0; d < dim; ++d) {
-          const double q = std::max(lower[d] - x[d], x[d] - upper[d]);
-          if (q > 0) outside2 += q * q;
-          inside = std::max(inside, q);
-        }
-        return outside2 > 0 ? std::sqrt(outside2) : inside;
-      }
+      case Kind::box:
+        return box_signed_distance(lower, upper, x, dim);
     }
     return 0.0;
   }
