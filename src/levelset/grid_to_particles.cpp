@@ -51,9 +51,21 @@ long long remove_crowded(const Grid& grid, const TrackingParameters& t, Particle
     const mls::ParticleView view = sorted.view(begin, end);
     const mls::CellListView cells = surfaces.cells(region);
     std::vector<int> density(end - begin);
+    // Only particles of the same sheet count (n_p . n_q > 0, as in the fits): the two sides
+    // of a region thinner than r_RM face away from each other and do not crowd each other;
+    // removing one side would leave an open curve whose region fills the whole half-plane.
+    auto same_sheet = [&](size_t a, size_t b) {
+      return dot(mls::particle_normal<Dim>(view, static_cast<int>(a)),
+                 mls::particle_normal<Dim>(view, static_cast<int>(b))) > 0.0;
+    };
     for (size_t a = 0; a < end - begin; ++a) {
       const mls::Vec<Dim> x = mls::particle_position<Dim>(view, static_cast<int>(a));
-      density[a] = mls::gather_neighbours(cells, view, x, density_radius, neighbours.data(), 0);
+      const int found = mls::gather_neighbours(cells, view, x, density_radius, neighbours.data(),
+                                               static_cast<int>(neighbours.size()));
+      int count = 0;
+      for (int m = 0; m < std::min<int>(found, static_cast<int>(neighbours.size())); ++m)
+        count += same_sheet(a, static_cast<size_t>(neighbours[m]));
+      density[a] = count;
     }
     for (size_t a = 0; a < end - begin; ++a) {
       const size_t original = surfaces.origin(begin + a);
@@ -63,7 +75,7 @@ long long remove_crowded(const Grid& grid, const TrackingParameters& t, Particle
                                                static_cast<int>(neighbours.size()));
       for (int m = 0; m < std::min<int>(found, static_cast<int>(neighbours.size())); ++m) {
         const size_t b = static_cast<size_t>(neighbours[m]);
-        if (b == a) continue;
+        if (b == a || !same_sheet(a, b)) continue;
         const bool denser = density[a] != density[b] ? density[a] > density[b]
                                                      : sorted.id[begin + a] > sorted.id[begin + b];
         if (denser) {
@@ -78,20 +90,24 @@ long long remove_crowded(const Grid& grid, const TrackingParameters& t, Particle
   return removed;
 }
 
-// Whether a cell centre of the particle's interpolation stencil lies inside its region
-// (corrected phi_i < 0). Not so on a filament thinner than a cell: the grid cannot hold it.
+// Whether the cell centres of the particle's interpolation stencil see its surface: one
+// inside its region (corrected phi_i < 0) and one outside (phi_i > 0). Not so on a filament
+// of the region thinner than a cell, nor on a crack of it (two of its sheets facing each
+// other across less than a cell): the grid cannot hold either.
 bool region_seen_by_stencil(const SlotView& view, int region, const double x[3]) {
   int base[3];
   double w[3];
   cell_centre_stencil(view, x, base, w);
   const int corners = view.dim == 3 ? 8 : 4;
+  bool inside = false, outside = false;
   for (int c = 0; c < corners; ++c) {
     const int i = base[0] + (c & 1), j = base[1] + ((c >> 1) & 1), k = base[2] + ((c >> 2) & 1);
     double phi = 0.0;
-    if (view.contains(i, j, k) && find_regional_phi(view.cell(i, j, k), region, &phi) && phi < 0)
-      return true;
+    if (!view.contains(i, j, k) || !find_regional_phi(view.cell(i, j, k), region, &phi)) continue;
+    inside = inside || phi < 0;
+    outside = outside || phi > 0;
   }
-  return false;
+  return inside && outside;
 }
 
 // A new particle must lie near the particles it was fitted to, with a normal close to

@@ -120,8 +120,9 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
 
 // A band cell that no region claims (every region that reaches it puts it outside, or
 // skipped it as lying beyond a particle curve's end) would keep a stale indicator; it takes
-// the indicator most of its claimed neighbours (3^dim stencil) agree on, or keeps its own.
-void settle_unclaimed_cells(const Grid& grid, Vec chi, const std::vector<unsigned char>& known,
+// the indicator most of its claimed neighbours (3^dim stencil) agree on and counts as
+// decided, or stays undecided.
+void settle_unclaimed_cells(const Grid& grid, Vec chi, std::vector<unsigned char>& known,
                             const std::vector<unsigned char>& unclaimed) {
   const DM dm = grid.cell_dm();
   Vec claimed = nullptr, local = nullptr;
@@ -149,6 +150,7 @@ void settle_unclaimed_cells(const Grid& grid, Vec chi, const std::vector<unsigne
   const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];
   const int reach_z = grid.dim() == 3 ? 1 : 0;
   std::vector<std::pair<double, int>> votes;
+  std::vector<unsigned char> settled(unclaimed.size(), 0);
   for (size_t c = 0; c < unclaimed.size(); ++c) {
     if (!unclaimed[c]) continue;
     const PetscInt i = owned.begin[0] + static_cast<PetscInt>(c) % nx,
@@ -177,12 +179,84 @@ void settle_unclaimed_cells(const Grid& grid, Vec chi, const std::vector<unsigne
         best = region;
         most = count;
       }
-    if (most > 0) chi_array[c] = best;
+    if (most > 0) {
+      chi_array[c] = best;
+      settled[c] = 1;
+    }
   }
+  for (size_t c = 0; c < settled.size(); ++c)
+    if (settled[c]) known[c] = 1;
   MLSLS_CALL(VecRestoreArray(chi, &chi_array));
   MLSLS_CALL(VecRestoreArrayRead(local, &neighbourhood));
   MLSLS_CALL(DMRestoreLocalVector(dm, &local));
   MLSLS_CALL(DMRestoreGlobalVector(dm, &claimed));
+}
+
+// Outside the band chi_G keeps its value: a region's interior moves with its band. Where a
+// band vanishes (its particles dropped as thinner than a cell) the cells it decided would
+// keep a stale indicator; but a cell beyond every band lies over 4h from any interface, so all
+// its neighbours belong to its region. A cell outside the band that fewer than half of its
+// 3^dim - 1 neighbours agree with takes their majority: stale patches shrink by a cell a side
+// each step, and a true interior, where all agree, is never touched.
+void erode_stale_interior(const Grid& grid, Vec chi, const std::vector<unsigned char>& outside) {
+  const DM dm = grid.cell_dm();
+  Vec local = nullptr;
+  MLSLS_CALL(DMGetLocalVector(dm, &local));
+  MLSLS_CALL(VecSet(local, -1.0));
+  MLSLS_CALL(DMGlobalToLocal(dm, chi, INSERT_VALUES, local));
+  PetscInt gs[3] = {0, 0, 0}, gm[3] = {1, 1, 1};
+  MLSLS_CALL(DMDAGetGhostCorners(dm, &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]));
+  if (grid.dim() == 2) {
+    gs[2] = 0;
+    gm[2] = 1;
+  }
+  const PetscScalar* neighbourhood = nullptr;
+  PetscScalar* chi_array = nullptr;
+  MLSLS_CALL(VecGetArrayRead(local, &neighbourhood));
+  MLSLS_CALL(VecGetArray(chi, &chi_array));
+  const CellRange& owned = grid.owned();
+  const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];
+  const int reach_z = grid.dim() == 3 ? 1 : 0;
+  std::vector<std::pair<double, int>> votes;
+  for (size_t c = 0; c < outside.size(); ++c) {
+    if (!outside[c]) continue;
+    const PetscInt i = owned.begin[0] + static_cast<PetscInt>(c) % nx,
+                   j = owned.begin[1] + (static_cast<PetscInt>(c) / nx) % ny,
+                   k = owned.begin[2] + static_cast<PetscInt>(c) / (nx * ny);
+    const double own =
+        PetscRealPart(neighbourhood[((k - gs[2]) * gm[1] + (j - gs[1])) * gm[0] + (i - gs[0])]);
+    votes.clear();
+    int total = 0, agreeing = 0;
+    for (int dk = -reach_z; dk <= reach_z; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          if (di == 0 && dj == 0 && dk == 0) continue;
+          const PetscInt a = i + di - gs[0], b = j + dj - gs[1], e = k + dk - gs[2];
+          if (a < 0 || b < 0 || e < 0 || a >= gm[0] || b >= gm[1] || e >= gm[2]) continue;
+          const double region = PetscRealPart(neighbourhood[(e * gm[1] + b) * gm[0] + a]);
+          if (region < 0) continue;  // beyond a wall
+          ++total;
+          agreeing += region == own;
+          auto it = std::find_if(votes.begin(), votes.end(),
+                                 [&](const auto& v) { return v.first == region; });
+          if (it == votes.end())
+            votes.emplace_back(region, 1);
+          else
+            ++it->second;
+        }
+    if (2 * agreeing >= total) continue;
+    double best = own;
+    int most = 0;
+    for (const auto& [region, count] : votes)
+      if (count > most || (count == most && region < best)) {
+        best = region;
+        most = count;
+      }
+    chi_array[c] = best;
+  }
+  MLSLS_CALL(VecRestoreArray(chi, &chi_array));
+  MLSLS_CALL(VecRestoreArrayRead(local, &neighbourhood));
+  MLSLS_CALL(DMRestoreLocalVector(dm, &local));
 }
 
 }  // namespace
@@ -247,10 +321,12 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
   // Cells whose region the band decides; the others follow the nearest of them (below).
   std::vector<unsigned char> chi_known(static_cast<size_t>(cells), 0);
   std::vector<unsigned char> unclaimed(static_cast<size_t>(cells), 0);
+  std::vector<unsigned char> outside_band(static_cast<size_t>(cells), 0);
   for (PetscInt c = 0; c < cells; ++c) {
     double* cell = &slots[c * kSlotDofs];
     correction[c] = 0.0;
     if (cell[0] == kNoRegion) {
+      outside_band[c] = 1;
       phi_array[c] = -t.band * h;  // interior: redistanced later
       continue;
     }
@@ -286,6 +362,7 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
   MLSLS_CALL(VecRestoreArray(level_sets.global(), &slots));
   level_sets.update_ghosts();
   settle_unclaimed_cells(grid, chi, chi_known, unclaimed);
+  erode_stale_interior(grid, chi, outside_band);
   // phi_G in the region interiors by fast sweeping from the band (redistance.hpp).
   redistance_interior(grid, phi, t.band * h);
 
