@@ -6,7 +6,7 @@ import sys
 from paraview import servermanager
 from paraview.simple import XDMFReader
 
-path = sys.argv[1]
+path = sys.argv[1] + "/fields.xmf"
 reader = XDMFReader(FileNames=[path])
 reader.UpdatePipeline()
 failures = []

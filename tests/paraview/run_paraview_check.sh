@@ -11,4 +11,5 @@ rm -rf "$dir"
 # Four bubbles on 48^2, 12 steps of the single vortex, output every 4 steps: 4 time steps.
 "$@" -grid_cells 48 -prescribed_velocity single_vortex -max_steps 12 -output_every 4 \
   -output_dir "$dir"
-"$pvpython" --force-offscreen-rendering "$script" "$dir/fields.xmf"
+# The script gets the output directory.
+"$pvpython" --force-offscreen-rendering "$script" "$dir"
