@@ -1,6 +1,7 @@
 // mlsls-bench: accuracy against cost, one JSON object per line plus a short table.
 //   mlsls-bench curvature [-dims 2,3] [-d_over_h_2d 12.8,25.6] [-backend cpu|gpu] ...
 //   mpirun -n 2 mlsls-bench tracking -cases zalesak,four_regions [-grid_cells 100,200] ...
+//   mpirun -n 2 mlsls-bench pressure [-dim 3] [-grid_cells 64,128] [-solvers boomeramg,mg]
 // Cases join as the stages they measure land (flow, rising bubbles next).
 #include <petscsys.h>
 
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "mlsls/mls/curvature_bench.hpp"
+#include "pressure_bench.hpp"
 #include "tracking_bench.hpp"
 
 namespace {
@@ -45,7 +47,16 @@ const char kUsage[] =
     "              -output_every N steps between outputs [the input's]\n"
     "              -region_counts LIST  square numbers [4,64]\n"
     "              -inputs DIR [inputs/validation]  -output_dir DIR [output/bench_tracking]\n"
-    "              -table 0|1\n";
+    "              -table 0|1\n"
+    "  pressure    the variable-density pressure projection (paper eq. 5): gas bubbles in\n"
+    "              liquid (closed box); per grid size and solver, set-up (assembly and\n"
+    "              preconditioner), a cold solve, and a solve that reuses the operator and\n"
+    "              starts from the last pressure, with iterations. Any number of ranks.\n"
+    "              -dim 2|3 [3]  -grid_cells LIST [64,128]  -bubbles N [8]\n"
+    "              -solvers LIST  boomeramg (CG + BoomerAMG, the default), gamg, mg (PCMG\n"
+    "                             on the DMDA levels, Galerkin), mg_hypre (PCMG with\n"
+    "                             BoomerAMG on the coarsest level) [all four]\n"
+    "              -density_ratio R [1000]  -rtol R [1e-8]  -table 0|1\n";
 
 int tracking(int argc, char** argv) {
   mlsls::bench::TrackingBenchOptions options;
@@ -60,6 +71,25 @@ int tracking(int argc, char** argv) {
     int rank = 0;
     MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
     std::fprintf(stderr, "mlsls-bench tracking: error on rank %d: %s\n", rank, e.what());
+    std::fflush(stderr);
+    MPI_Abort(PETSC_COMM_WORLD, 3);
+  }
+  return 3;
+}
+
+int pressure(int argc, char** argv) {
+  mlsls::bench::PressureBenchOptions options;
+  std::string error;
+  if (!mlsls::bench::parse_pressure_bench_args(argc, argv, options, error)) {
+    PetscFPrintf(PETSC_COMM_WORLD, stderr, "mlsls-bench pressure: %s\n%s", error.c_str(), kUsage);
+    return 2;
+  }
+  try {
+    return mlsls::bench::run_pressure_bench(options, stdout);
+  } catch (const std::exception& e) {
+    int rank = 0;
+    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+    std::fprintf(stderr, "mlsls-bench pressure: error on rank %d: %s\n", rank, e.what());
     std::fflush(stderr);
     MPI_Abort(PETSC_COMM_WORLD, 3);
   }
@@ -91,6 +121,8 @@ int main(int argc, char** argv) {
   int status = 2;
   if (which == "curvature") {
     status = curvature(argc - 2, argv + 2);
+  } else if (which == "pressure") {
+    status = pressure(argc - 2, argv + 2);
   } else if (which == "tracking") {
     status = tracking(argc - 2, argv + 2);
   } else {

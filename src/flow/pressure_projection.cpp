@@ -1,0 +1,377 @@
+// Variable-density pressure projection (paper eq. 5, section 5.1). With the face gradient
+//   G_f = (p_U - p_L - J_f) / h,   beta_f = 1 / rho_f,
+// of the face f between the lower cell L and upper cell U, div(u) = 0 in cell c reads
+//   sum_f beta_f (p_c - p_nb) = -h^2 div(u*)_c / dt - sum_d (beta_+ J_+ - beta_- J_-)
+// (+ and - the upper and lower face of c along axis d), a symmetric 5/7-point operator; and
+//   u_f = u*_f - dt beta_f G_f.
+// Closed walls: u.n = 0, no term. Open top: p = 0 on the wall, half a cell from the last
+// cell centre, G = (0 - p_c) / (h / 2).
+#include "mlsls/flow/pressure_projection.hpp"
+
+#include <petsctime.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "mlsls/core/error.hpp"
+
+namespace mlsls {
+namespace {
+
+// Index box of a DMDA array, owned or ghosted; the third axis is [0, 1) in 2D.
+struct ArrayBox {
+  PetscInt start[3] = {0, 0, 0};
+  PetscInt size[3] = {1, 1, 1};
+  PetscInt index(PetscInt i, PetscInt j, PetscInt k) const {
+    return ((k - start[2]) * size[1] + (j - start[1])) * size[0] + (i - start[0]);
+  }
+  PetscInt index(const PetscInt (&p)[3]) const { return index(p[0], p[1], p[2]); }
+};
+
+ArrayBox owned_box(DM dm, int dim) {
+  ArrayBox box;
+  MLSLS_CALL(DMDAGetCorners(dm, &box.start[0], &box.start[1], &box.start[2], &box.size[0],
+                            &box.size[1], &box.size[2]));
+  if (dim == 2) box.start[2] = 0, box.size[2] = 1;
+  return box;
+}
+
+ArrayBox ghosted_box(DM dm, int dim) {
+  ArrayBox box;
+  MLSLS_CALL(DMDAGetGhostCorners(dm, &box.start[0], &box.start[1], &box.start[2], &box.size[0],
+                                 &box.size[1], &box.size[2]));
+  if (dim == 2) box.start[2] = 0, box.size[2] = 1;
+  return box;
+}
+
+// A ghosted local copy of a global vector of `dm`, restored on destruction.
+class LocalCopy {
+ public:
+  LocalCopy(DM dm, Vec global) : dm_(dm) {
+    MLSLS_CALL(DMGetLocalVector(dm_, &local_));
+    MLSLS_CALL(VecSet(local_, 0.0));
+    MLSLS_CALL(DMGlobalToLocalBegin(dm_, global, INSERT_VALUES, local_));
+    MLSLS_CALL(DMGlobalToLocalEnd(dm_, global, INSERT_VALUES, local_));
+    MLSLS_CALL(VecGetArrayRead(local_, &values_));
+  }
+  ~LocalCopy() {
+    VecRestoreArrayRead(local_, &values_);
+    DMRestoreLocalVector(dm_, &local_);
+  }
+  LocalCopy(const LocalCopy&) = delete;
+  LocalCopy& operator=(const LocalCopy&) = delete;
+  const PetscScalar* values() const { return values_; }
+
+ private:
+  DM dm_;
+  Vec local_ = nullptr;
+  const PetscScalar* values_ = nullptr;
+};
+
+double elapsed_since(PetscLogDouble start) {
+  PetscLogDouble now = 0.0;
+  PetscTime(&now);
+  return now - start;
+}
+
+}  // namespace
+
+void compute_face_density(const Grid& grid, Vec phi, Vec chi,
+                          const std::vector<double>& region_density, Vec face_density) {
+  const int dim = grid.dim();
+  LocalCopy local_phi(grid.cell_dm(), phi), local_chi(grid.cell_dm(), chi);
+  const ArrayBox cells = ghosted_box(grid.cell_dm(), dim);
+  const ArrayBox faces = owned_box(grid.face_dm(), dim);
+  auto density_of = [&](PetscInt cell) {
+    const long region = std::lround(local_chi.values()[cell]);
+    if (region < 0 || region >= static_cast<long>(region_density.size()))
+      throw RunError("compute_face_density: region " + std::to_string(region) +
+                     " has no density (" + std::to_string(region_density.size()) + " regions)");
+    return region_density[region];
+  };
+  PetscScalar* rho = nullptr;
+  MLSLS_CALL(VecGetArray(face_density, &rho));
+  PetscInt p[3];
+  for (p[2] = faces.start[2]; p[2] < faces.start[2] + faces.size[2]; ++p[2])
+    for (p[1] = faces.start[1]; p[1] < faces.start[1] + faces.size[1]; ++p[1])
+      for (p[0] = faces.start[0]; p[0] < faces.start[0] + faces.size[0]; ++p[0])
+        for (int d = 0; d < dim; ++d) {
+          double& value = rho[dim * faces.index(p) + d];
+          bool outside = false;  // a face point past the last cell in another axis
+          for (int e = 0; e < dim; ++e) outside |= e != d && p[e] == grid.cells()[e];
+          if (outside) {
+            value = 0.0;
+            continue;
+          }
+          PetscInt lower[3] = {p[0], p[1], p[2]};
+          lower[d] -= 1;
+          if (p[d] == 0) {
+            value = density_of(cells.index(p));
+          } else if (p[d] == grid.cells()[d]) {
+            value = density_of(cells.index(lower));
+          } else {
+            const PetscInt L = cells.index(lower), U = cells.index(p);
+            const double rho_L = density_of(L), rho_U = density_of(U);
+            if (std::lround(local_chi.values()[L]) == std::lround(local_chi.values()[U])) {
+              value = rho_L;
+            } else {
+              const double theta =
+                  lower_side_fraction(local_phi.values()[L], local_phi.values()[U]);
+              value = theta * rho_L + (1.0 - theta) * rho_U;
+            }
+          }
+        }
+  MLSLS_CALL(VecRestoreArray(face_density, &rho));
+}
+
+PressureProjection::PressureProjection(const Grid& grid,
+                                       const PressureProjectionParameters& parameters)
+    : grid_(grid), parameters_(parameters) {
+  const int dim = grid.dim();
+  // The cell decomposition with a star stencil of width 1: the matrix preallocates 5/7
+  // entries per row instead of the (2*3+1)^dim box of cell_dm. Same ownership, so vectors of
+  // cell_dm and of this DM share one layout.
+  const PetscInt* ranges[3] = {nullptr, nullptr, nullptr};
+  MLSLS_CALL(DMDAGetOwnershipRanges(grid.cell_dm(), &ranges[0], &ranges[1], &ranges[2]));
+  PetscInt ranks[3] = {1, 1, 1};
+  MLSLS_CALL(DMDAGetInfo(grid.cell_dm(), nullptr, nullptr, nullptr, nullptr, &ranks[0], &ranks[1],
+                         &ranks[2], nullptr, nullptr, nullptr, nullptr, nullptr, nullptr));
+  const auto& n = grid.cells();
+  const DMBoundaryType none = DM_BOUNDARY_NONE;
+  if (dim == 2) {
+    MLSLS_CALL(DMDACreate2d(grid.comm(), none, none, DMDA_STENCIL_STAR, n[0], n[1], ranks[0],
+                            ranks[1], 1, 1, ranges[0], ranges[1], &pressure_dm_));
+  } else {
+    MLSLS_CALL(DMDACreate3d(grid.comm(), none, none, none, DMDA_STENCIL_STAR, n[0], n[1], n[2],
+                            ranks[0], ranks[1], ranks[2], 1, 1, ranges[0], ranges[1], ranges[2],
+                            &pressure_dm_));
+  }
+  // Cell-centred: PCMG coarsens N -> N/2 cells with piecewise-constant transfer.
+  MLSLS_CALL(DMDASetInterpolationType(pressure_dm_, DMDA_Q0));
+  MLSLS_CALL(DMSetUp(pressure_dm_));
+  MLSLS_CALL(DMCreateMatrix(pressure_dm_, &operator_));
+  MLSLS_CALL(MatSetOption(operator_, MAT_SYMMETRIC, PETSC_TRUE));
+  MLSLS_CALL(DMCreateGlobalVector(pressure_dm_, &rhs_));
+  MLSLS_CALL(DMCreateGlobalVector(grid.face_dm(), &face_density_));
+  MLSLS_CALL(DMCreateLocalVector(grid.face_dm(), &local_face_density_));
+  if (!parameters_.open_top) {
+    MLSLS_CALL(MatNullSpaceCreate(grid.comm(), PETSC_TRUE, 0, nullptr, &constants_));
+    MLSLS_CALL(MatSetNullSpace(operator_, constants_));
+  }
+
+  MLSLS_CALL(KSPCreate(grid.comm(), &ksp_));
+  MLSLS_CALL(KSPSetOptionsPrefix(ksp_, "pressure_"));
+  // The DM gives PCMG its levels (-pressure_pc_type mg -pressure_pc_mg_levels N
+  // -pressure_pc_mg_galerkin); the KSP keeps our operator and right-hand side.
+  MLSLS_CALL(KSPSetDM(ksp_, pressure_dm_));
+  MLSLS_CALL(KSPSetDMActive(ksp_, PETSC_FALSE));
+  // Defaults only: KSPSetFromOptions below lets -pressure_* replace each of them.
+  MLSLS_CALL(KSPSetType(ksp_, KSPCG));
+  PC pc = nullptr;
+  MLSLS_CALL(KSPGetPC(ksp_, &pc));
+#if defined(PETSC_HAVE_HYPRE)
+  MLSLS_CALL(PCSetType(pc, PCHYPRE));
+  MLSLS_CALL(PCHYPRESetType(pc, "boomeramg"));
+#else
+  MLSLS_CALL(PCSetType(pc, PCGAMG));
+#endif
+  // rtol then bounds the divergence left, ||h^2 div(u)||_2 <= rtol ||h^2 div(u*) + jumps||_2,
+  // not a preconditioned norm that depends on the preconditioner.
+  MLSLS_CALL(KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED));
+  MLSLS_CALL(KSPSetTolerances(ksp_, parameters_.rtol, PETSC_DEFAULT, PETSC_DEFAULT, 1000));
+  MLSLS_CALL(KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE));  // warm start from the last p
+  MLSLS_CALL(KSPSetFromOptions(ksp_));
+}
+
+PressureProjection::~PressureProjection() {
+  KSPDestroy(&ksp_);
+  MatNullSpaceDestroy(&constants_);
+  VecDestroy(&local_face_density_);
+  VecDestroy(&face_density_);
+  VecDestroy(&rhs_);
+  MatDestroy(&operator_);
+  DMDestroy(&pressure_dm_);
+}
+
+// Reuse pays: at 64^3, 8 bubbles, density ratio 1000, 1 rank (mlsls-bench pressure), the
+// BoomerAMG set-up takes 2.5 s against 1.25 s for the cold solve and 0.93 s for a warm one
+// (32^3: 0.25 s, 0.11 s); skipping the set-up when rho_f is unchanged cuts such a step to a
+// third. Comparing the densities (VecEqual) costs one pass over the faces.
+void PressureProjection::set_face_density(Vec face_density) {
+  if (operator_current_) {
+    PetscBool same = PETSC_FALSE;
+    MLSLS_CALL(VecEqual(face_density, face_density_, &same));
+    if (same) return;
+  }
+  MLSLS_CALL(VecCopy(face_density, face_density_));
+  MLSLS_CALL(
+      DMGlobalToLocalBegin(grid_.face_dm(), face_density_, INSERT_VALUES, local_face_density_));
+  MLSLS_CALL(
+      DMGlobalToLocalEnd(grid_.face_dm(), face_density_, INSERT_VALUES, local_face_density_));
+  operator_current_ = false;
+  has_face_density_ = true;
+}
+
+void PressureProjection::assemble_operator() {
+  const int dim = grid_.dim();
+  const ArrayBox faces = ghosted_box(grid_.face_dm(), dim);
+  const CellRange& owned = grid_.owned();
+  const PetscInt top_axis = dim - 1;
+  const PetscScalar* rho = nullptr;
+  MLSLS_CALL(VecGetArrayRead(local_face_density_, &rho));
+  MLSLS_CALL(MatZeroEntries(operator_));
+  PetscInt c[3];
+  for (c[2] = owned.begin[2]; c[2] < owned.end[2]; ++c[2])
+    for (c[1] = owned.begin[1]; c[1] < owned.end[1]; ++c[1])
+      for (c[0] = owned.begin[0]; c[0] < owned.end[0]; ++c[0]) {
+        MatStencil row{}, columns[7]{};
+        PetscScalar values[7] = {0};
+        row.i = c[0], row.j = c[1], row.k = c[2];
+        columns[0] = row;
+        int count = 1;
+        for (int d = 0; d < dim; ++d)
+          for (int side : {-1, 1}) {
+            PetscInt face[3] = {c[0], c[1], c[2]};  // the lower face of c, or the upper one
+            if (side > 0) face[d] += 1;
+            const double beta = 1.0 / rho[dim * faces.index(face) + d];
+            const PetscInt neighbour = c[d] + side;
+            if (neighbour >= 0 && neighbour < grid_.cells()[d]) {
+              values[0] += beta;
+              columns[count] = row;
+              PetscInt& index =
+                  d == 0 ? columns[count].i : (d == 1 ? columns[count].j : columns[count].k);
+              index = neighbour;
+              values[count++] = -beta;
+            } else if (parameters_.open_top && d == top_axis && side > 0) {
+              values[0] += 2.0 * beta;  // p = 0 half a cell above the centre
+            }
+          }
+        MLSLS_CALL(MatSetValuesStencil(operator_, 1, &row, count, columns, values, INSERT_VALUES));
+      }
+  MLSLS_CALL(VecRestoreArrayRead(local_face_density_, &rho));
+  MLSLS_CALL(MatAssemblyBegin(operator_, MAT_FINAL_ASSEMBLY));
+  MLSLS_CALL(MatAssemblyEnd(operator_, MAT_FINAL_ASSEMBLY));
+}
+
+void PressureProjection::build_rhs(double dt, Vec face_velocity, Vec face_jump) {
+  const int dim = grid_.dim();
+  const double h = grid_.h();
+  const ArrayBox faces = ghosted_box(grid_.face_dm(), dim);
+  const ArrayBox cells = owned_box(pressure_dm_, dim);
+  const CellRange& owned = grid_.owned();
+  const PetscInt top_axis = dim - 1;
+  LocalCopy velocity(grid_.face_dm(), face_velocity);
+  std::unique_ptr<LocalCopy> jump;
+  if (face_jump) jump = std::make_unique<LocalCopy>(grid_.face_dm(), face_jump);
+  const PetscScalar* rho = nullptr;
+  MLSLS_CALL(VecGetArrayRead(local_face_density_, &rho));
+  PetscScalar* b = nullptr;
+  MLSLS_CALL(VecGetArray(rhs_, &b));
+  PetscInt c[3];
+  for (c[2] = owned.begin[2]; c[2] < owned.end[2]; ++c[2])
+    for (c[1] = owned.begin[1]; c[1] < owned.end[1]; ++c[1])
+      for (c[0] = owned.begin[0]; c[0] < owned.end[0]; ++c[0]) {
+        double flux = 0.0;  // h^2 div(u*) = h sum_d (u_+ - u_-)
+        double jump_term = 0.0;
+        for (int d = 0; d < dim; ++d)
+          for (int side : {-1, 1}) {
+            PetscInt face[3] = {c[0], c[1], c[2]};
+            if (side > 0) face[d] += 1;
+            const PetscInt f = dim * faces.index(face) + d;
+            const bool wall = face[d] == 0 || face[d] == grid_.cells()[d];
+            const bool open = wall && parameters_.open_top && d == top_axis && side > 0;
+            if (wall && !open) continue;  // closed wall: u.n = 0 whatever u* holds
+            flux += side * h * velocity.values()[f];
+            if (jump && !wall) jump_term += side * jump->values()[f] / rho[f];
+          }
+        b[cells.index(c)] = -flux / dt - jump_term;
+      }
+  MLSLS_CALL(VecRestoreArray(rhs_, &b));
+  MLSLS_CALL(VecRestoreArrayRead(local_face_density_, &rho));
+}
+
+void PressureProjection::update_velocity(double dt, Vec face_velocity, Vec pressure,
+                                         Vec face_jump) {
+  const int dim = grid_.dim();
+  const double h = grid_.h();
+  const ArrayBox faces = owned_box(grid_.face_dm(), dim);
+  const ArrayBox ghosted_faces = ghosted_box(grid_.face_dm(), dim);
+  const ArrayBox cells = ghosted_box(grid_.cell_dm(), dim);
+  const PetscInt top_axis = dim - 1;
+  LocalCopy p(grid_.cell_dm(), pressure);
+  std::unique_ptr<LocalCopy> jump;
+  if (face_jump) jump = std::make_unique<LocalCopy>(grid_.face_dm(), face_jump);
+  const PetscScalar* rho = nullptr;
+  MLSLS_CALL(VecGetArrayRead(local_face_density_, &rho));
+  PetscScalar* u = nullptr;
+  MLSLS_CALL(VecGetArray(face_velocity, &u));
+  PetscInt q[3];
+  for (q[2] = faces.start[2]; q[2] < faces.start[2] + faces.size[2]; ++q[2])
+    for (q[1] = faces.start[1]; q[1] < faces.start[1] + faces.size[1]; ++q[1])
+      for (q[0] = faces.start[0]; q[0] < faces.start[0] + faces.size[0]; ++q[0])
+        for (int d = 0; d < dim; ++d) {
+          double& value = u[dim * faces.index(q) + d];
+          const PetscInt ghosted = dim * ghosted_faces.index(q) + d;
+          bool outside = false;  // a face point past the last cell in another axis
+          for (int e = 0; e < dim; ++e) outside |= e != d && q[e] == grid_.cells()[e];
+          PetscInt lower[3] = {q[0], q[1], q[2]};
+          lower[d] -= 1;
+          if (outside || q[d] == 0) {
+            value = 0.0;
+          } else if (q[d] == grid_.cells()[d]) {
+            if (parameters_.open_top && d == top_axis)
+              value -= dt / rho[ghosted] * (0.0 - p.values()[cells.index(lower)]) / (0.5 * h);
+            else
+              value = 0.0;
+          } else {
+            const double J = jump ? jump->values()[ghosted] : 0.0;
+            const double gradient =
+                (p.values()[cells.index(q)] - p.values()[cells.index(lower)] - J) / h;
+            value -= dt / rho[ghosted] * gradient;
+          }
+        }
+  MLSLS_CALL(VecRestoreArray(face_velocity, &u));
+  MLSLS_CALL(VecRestoreArrayRead(local_face_density_, &rho));
+}
+
+PressureSolveStats PressureProjection::project(double dt, Vec face_velocity, Vec pressure,
+                                               Vec face_jump) {
+  PressureSolveStats stats;
+  PetscLogDouble start = 0.0;
+  PetscTime(&start);
+  if (!has_face_density_) throw RunError("pressure projection: set_face_density before project");
+  if (!operator_current_) {
+    assemble_operator();
+    MLSLS_CALL(KSPSetOperators(ksp_, operator_, operator_));
+    MLSLS_CALL(KSPSetUp(ksp_));
+    operator_current_ = true;
+    stats.operator_rebuilt = true;
+    stats.setup_seconds = elapsed_since(start);
+    PetscTime(&start);
+  }
+  build_rhs(dt, face_velocity, face_jump);
+  // A closed box fixes p up to a constant; the right-hand side must be orthogonal to it
+  // (it is up to round-off: each interior face enters two cells with opposite signs).
+  if (constants_) MLSLS_CALL(MatNullSpaceRemove(constants_, rhs_));
+  MLSLS_CALL(VecNorm(rhs_, NORM_2, &stats.rhs_norm));
+  MLSLS_CALL(KSPSolve(ksp_, rhs_, pressure));
+  KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
+  MLSLS_CALL(KSPGetConvergedReason(ksp_, &reason));
+  MLSLS_CALL(KSPGetIterationNumber(ksp_, &stats.iterations));
+  if (reason < 0)
+    throw RunError(std::string("pressure solve diverged: ") + KSPConvergedReasons[reason] +
+                   " after " + std::to_string(stats.iterations) + " iterations");
+  if (constants_) MLSLS_CALL(MatNullSpaceRemove(constants_, pressure));  // zero mean
+  Vec residual = nullptr;
+  MLSLS_CALL(VecDuplicate(rhs_, &residual));
+  MLSLS_CALL(MatMult(operator_, pressure, residual));
+  MLSLS_CALL(VecAYPX(residual, -1.0, rhs_));
+  MLSLS_CALL(VecNorm(residual, NORM_2, &stats.residual_norm));
+  MLSLS_CALL(VecDestroy(&residual));
+  update_velocity(dt, face_velocity, pressure, face_jump);
+  stats.solve_seconds = elapsed_since(start);
+  return stats;
+}
+
+}  // namespace mlsls
