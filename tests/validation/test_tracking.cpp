@@ -98,5 +98,33 @@ TEST(Tracking, SingleVortexEarlyStretchKeepsAreaOnAnyRankCount) {
   }
 }
 
+TEST(Tracking, EnrightDeformationEarlyKeepsVolumeOnAnyRankCount) {
+  // The 3D path (particles migrating between ranks in all three directions, halos, fits
+  // with 6 coefficients): Enright's field (T = 3) to t = 0.2 at 32^3, sphere r 0.15 (D/h 9.6),
+  // before its sheets thin below a cell. Bar: particles seeded on the trilinear interpolant of
+  // the exact level set start h^2 kappa / 8 inside the sphere, a volume offset of
+  // 3 h^2 / (8 r^2) = 1.6% at this resolution; the tracking must not add to it beyond 2%.
+  // The full period at 100^3 belongs to mlsls-bench (-cases enright).
+  const std::string options =
+      "-dim 3 -grid_cells 32 -scene primitives -scene_spheres 0.35,0.35,0.35,0.15 "
+      "-scene_sphere_phase liquid -prescribed_velocity enright_deformation -vortex_period 3 "
+      "-end_time 0.2 -max_dt 1 -output_every 0 -output_dir ";
+  const TrackingRun parallel = run(options + testing::scratch_directory("enright"));
+  const std::string serial_dir = testing::scratch_directory("enright_serial");  // collective
+  PetscPrintf(PETSC_COMM_WORLD, "enright 32^3 to t = 0.2: volume change %+.3e, %lld particles\n",
+              parallel.final_volume[1] / parallel.initial_volume[1] - 1.0, parallel.particles);
+  EXPECT_LT(relative_change(parallel, 1), 2e-2);
+  EXPECT_EQ(parallel.worst_vacuum, 0);
+  EXPECT_EQ(parallel.worst_overlap, 0);
+  if (testing::rank() == 0) {
+    const TrackingRun serial = run(options + serial_dir, PETSC_COMM_SELF);
+    EXPECT_EQ(serial.chi, parallel.chi);
+    double worst = 0.0;
+    for (size_t c = 0; c < serial.phi.size(); ++c)
+      worst = std::max(worst, std::fabs(serial.phi[c] - parallel.phi[c]));
+    EXPECT_LT(worst, 1e-12);
+  }
+}
+
 }  // namespace
 }  // namespace mlsls
