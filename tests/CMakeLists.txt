@@ -39,6 +39,8 @@ mlsls_add_mpi_test(test_mls SOURCES mls/test_mls.cpp RANKS 1)
 mlsls_add_mpi_test(test_redistance SOURCES levelset/test_redistance.cpp)
 mlsls_add_mpi_test(test_surfaces SOURCES levelset/test_surfaces.cpp)
 mlsls_add_mpi_test(test_pressure_projection SOURCES flow/test_pressure_projection.cpp)
+mlsls_add_mpi_test(test_surface_tension SOURCES flow/test_surface_tension.cpp)
+mlsls_add_mpi_test(test_advect_velocity SOURCES flow/test_advect_velocity.cpp)
 mlsls_add_mpi_test(test_tracking SOURCES validation/test_tracking.cpp)
 # Zalesak's disk runs inputs/validation/zalesak.opts from the source tree.
 mlsls_add_mpi_test(test_zalesak SOURCES validation/test_zalesak.cpp)

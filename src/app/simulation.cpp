@@ -90,6 +90,8 @@ void Simulation::initialize() {
                                   *level_sets_);
       seed_particles(*grid_, parameters_.tracking, level_sets_->view(), 0, particles_);
       exchange_->migrate(particles_);
+      settle_onto_mls_surfaces(*grid_, parameters_.tracking, static_cast<int>(regions_.size()),
+                               *exchange_, particles_, 2);
     }
   }
   make_output_directory(comm_, parameters_.output_dir);

@@ -2,6 +2,7 @@
 //   mlsls-bench curvature [-dims 2,3] [-d_over_h_2d 12.8,25.6] [-backend cpu|gpu] ...
 //   mpirun -n 2 mlsls-bench tracking -cases zalesak,four_regions [-grid_cells 100,200] ...
 //   mpirun -n 2 mlsls-bench pressure [-dim 3] [-grid_cells 64,128] [-solvers boomeramg,mg]
+//   mpirun -n 2 mlsls-bench advect [-dim 3] [-grid_cells 64,128] [-schemes maccormack]
 // Cases join as the stages they measure land (flow, rising bubbles next).
 #include <petscsys.h>
 
@@ -10,6 +11,7 @@
 #include <exception>
 #include <string>
 
+#include "advect_bench.hpp"
 #include "mlsls/mls/curvature_bench.hpp"
 #include "pressure_bench.hpp"
 #include "tracking_bench.hpp"
@@ -56,7 +58,13 @@ const char kUsage[] =
     "              -solvers LIST  boomeramg (CG + BoomerAMG, the default), gamg, mg (PCMG\n"
     "                             on the DMDA levels, Galerkin), mg_hypre (PCMG with\n"
     "                             BoomerAMG on the coarsest level) [all four]\n"
-    "              -density_ratio R [1000]  -rtol R [1e-8]  -table 0|1\n";
+    "              -density_ratio R [1000]  -rtol R [1e-8]  -table 0|1\n"
+    "  advect      MAC velocity advection (advect_velocity.hpp) of the cellular flow of a\n"
+    "              closed box by itself: time per step (largest over ranks) and the fraction\n"
+    "              of faces limited, per grid size and scheme. Any number of ranks.\n"
+    "              -dim 2|3 [3]  -grid_cells LIST [64,128]  -steps N [5]  -cfl C [1]\n"
+    "              -schemes LIST  semi_lagrangian, maccormack (clamp limiter) [both]\n"
+    "              -table 0|1\n";
 
 int tracking(int argc, char** argv) {
   mlsls::bench::TrackingBenchOptions options;
@@ -96,6 +104,25 @@ int pressure(int argc, char** argv) {
   return 3;
 }
 
+int advect(int argc, char** argv) {
+  mlsls::bench::AdvectBenchOptions options;
+  std::string error;
+  if (!mlsls::bench::parse_advect_bench_args(argc, argv, options, error)) {
+    PetscFPrintf(PETSC_COMM_WORLD, stderr, "mlsls-bench advect: %s\n%s", error.c_str(), kUsage);
+    return 2;
+  }
+  try {
+    return mlsls::bench::run_advect_bench(options, stdout);
+  } catch (const std::exception& e) {
+    int rank = 0;
+    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+    std::fprintf(stderr, "mlsls-bench advect: error on rank %d: %s\n", rank, e.what());
+    std::fflush(stderr);
+    MPI_Abort(PETSC_COMM_WORLD, 3);
+  }
+  return 3;
+}
+
 int curvature(int argc, char** argv) {
   mlsls::mls::CurvatureBenchOptions options;
   std::string error;
@@ -123,6 +150,8 @@ int main(int argc, char** argv) {
     status = curvature(argc - 2, argv + 2);
   } else if (which == "pressure") {
     status = pressure(argc - 2, argv + 2);
+  } else if (which == "advect") {
+    status = advect(argc - 2, argv + 2);
   } else if (which == "tracking") {
     status = tracking(argc - 2, argv + 2);
   } else {

@@ -281,4 +281,50 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
   return stats;
 }
 
+void settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters& t, int region_count,
+                              const ParticleExchange& exchange, Particles& particles, int passes) {
+  const double h = grid.h();
+  for (int pass = 0; pass < passes; ++pass) {
+    exchange.exchange_halo(particles, tracking_halo_width(grid, t));
+    const RegionSurfaces surfaces(grid, t, particles, region_count);
+    const Particles& sorted = surfaces.sorted();
+    std::vector<double> feet(3 * particles.owned), normals(3 * particles.owned);
+    std::vector<char> moved(particles.owned, 0);
+    for (int region = 0; region < region_count; ++region)
+      for (size_t k = surfaces.begin(region); k < surfaces.end(region); ++k) {
+        const size_t p = surfaces.origin(k);
+        if (p >= particles.owned) continue;
+        double foot[3] = {0, 0, 0}, normal[3] = {0, 0, 0};
+        bool ok = false;
+        if (grid.dim() == 2) {
+          const mls::SurfaceSample<2> sample =
+              surfaces.query<2>(region, {{sorted.position[0][k], sorted.position[1][k]}});
+          ok = mls::has_surface_geometry(sample.status);
+          for (int d = 0; d < 2 && ok; ++d) foot[d] = sample.foot[d], normal[d] = sample.normal[d];
+        } else {
+          const mls::SurfaceSample<3> sample = surfaces.query<3>(
+              region, {{sorted.position[0][k], sorted.position[1][k], sorted.position[2][k]}});
+          ok = mls::has_surface_geometry(sample.status);
+          for (int d = 0; d < 3 && ok; ++d) foot[d] = sample.foot[d], normal[d] = sample.normal[d];
+        }
+        double d2 = 0.0;
+        for (int d = 0; d < grid.dim(); ++d)
+          d2 += (foot[d] - sorted.position[d][k]) * (foot[d] - sorted.position[d][k]);
+        if (!ok || d2 > 0.0625 * h * h) continue;  // more than h/4: keep the seeded point
+        moved[p] = 1;
+        for (int d = 0; d < 3; ++d) feet[3 * p + d] = foot[d], normals[3 * p + d] = normal[d];
+      }
+    // All feet from the same particle positions (Jacobi), then moved together.
+    particles.resize(particles.owned);
+    for (size_t p = 0; p < particles.owned; ++p) {
+      if (!moved[p]) continue;
+      for (int d = 0; d < grid.dim(); ++d) {
+        particles.position[d][p] = feet[3 * p + d];
+        particles.normal[d][p] = normals[3 * p + d];
+      }
+    }
+    exchange.migrate(particles);
+  }
+}
+
 }  // namespace mlsls

@@ -85,6 +85,15 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& trac
                                 const SlotView& view, std::int64_t step, int region_count,
                                 const ParticleExchange& exchange, Particles& particles);
 
+// Moves every owned particle to the foot of its region's MLS surface (Algorithm 1 at the
+// particle), `passes` times. Seeded particles lie on the (bi/tri)linear interpolant of the
+// initial level set, whose zero set wiggles at the cell scale by about h^2 kappa / 8: small
+// in position, but a 2% bias in the MLS curvature of a D/h 25.6 circle. Collective; leaves
+// owned particles only.
+void settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters& tracking,
+                              int region_count, const ParticleExchange& exchange,
+                              Particles& particles, int passes);
+
 // Halo width that every MLS query of particles_to_grid needs: closest particle within r_N,
 // and its neighbours within 1.25 r_mls.
 double tracking_halo_width(const Grid& grid, const TrackingParameters& tracking);

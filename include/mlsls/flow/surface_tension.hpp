@@ -1,0 +1,36 @@
+// Surface-tension pressure jumps on the MAC faces (paper eq. 2 and 5.1 "Surface Tension"):
+// on a face whose two cells belong to different regions a (lower) and b (upper),
+//   theta = phi_G(x_L) / (phi_G(x_L) + phi_G(x_U)),   x_theta = x_L + theta h e_axis,
+//   kappa = (kappa_a - kappa_b) / 2,
+// kappa_r the mean curvature div n_r of region r's MLS surface fitted on its own particles
+// at x_theta (n_r points out of r), so that the two fits are averaged in a's orientation and
+// a triple junction gets the curvature each pair of regions sees. The jump is
+//   [p] = p_a - p_b = k gamma kappa,  k = 1 liquid-gas, 2 for a gas-gas film, 0 liquid-liquid,
+// stored per face as J = p(upper) - p(lower) = -k gamma kappa, the face jump that
+// PressureProjection::project applies in its right-hand side and its velocity update alike.
+#pragma once
+
+#include <petscvec.h>
+
+#include "mlsls/core/parameters.hpp"
+#include "mlsls/grid/grid.hpp"
+#include "mlsls/grid/regions.hpp"
+#include "mlsls/particles/particles.hpp"
+
+namespace mlsls {
+
+struct SurfaceTensionStats {
+  long long interface_faces = 0;  // faces carrying a jump, all ranks
+  long long one_sided = 0;        // faces where only one region's fit gave a curvature
+  long long no_curvature = 0;     // faces where neither did (jump 0)
+};
+
+// Fills face_jump (a global vector of grid.face_dm()). `particles`: owned particles plus halo
+// copies within tracking_halo_width of this rank (their normals from particles_to_grid); chi
+// and phi: global cell vectors (chi_G, phi_G <= 0). Collective; the result does not depend
+// on the rank count (fits in the canonical particle order).
+SurfaceTensionStats surface_tension_jumps(const Grid& grid, const TrackingParameters& tracking,
+                                          const Particles& particles, const RegionTable& regions,
+                                          Vec chi, Vec phi, double surface_tension, Vec face_jump);
+
+}  // namespace mlsls

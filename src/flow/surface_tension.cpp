@@ -1,0 +1,103 @@
+#include "mlsls/flow/surface_tension.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "mlsls/core/error.hpp"
+#include "mlsls/flow/pressure_projection.hpp"
+#include "mlsls/grid/dmda_arrays.hpp"
+#include "mlsls/levelset/region_surfaces.hpp"
+
+namespace mlsls {
+namespace {
+
+// k of eq. (2): one liquid-gas interface, or a gas-gas film with its two.
+double interface_count(Phase a, Phase b) {
+  if (a != b) return 1.0;
+  return a == Phase::gas ? 2.0 : 0.0;  // two liquids merge (4.2.4): no interface between them
+}
+
+template <int Dim>
+SurfaceTensionStats jumps(const Grid& grid, const RegionSurfaces& surfaces,
+                          const RegionTable& regions, Vec chi, Vec phi, double gamma,
+                          Vec face_jump) {
+  SurfaceTensionStats stats;
+  LocalCopy local_phi(grid.cell_dm(), phi), local_chi(grid.cell_dm(), chi);
+  const ArrayBox cells = ghosted_box(grid.cell_dm(), Dim);
+  const ArrayBox faces = owned_box(grid.face_dm(), Dim);
+  const double h = grid.h();
+  // Curvature of region r's surface near x, when its fit has one.
+  auto curvature_of = [&](long region, const std::array<double, 3>& x, double* kappa) {
+    if (region < 0 || region >= surfaces.region_count() || !surfaces.has_particles(region))
+      return false;
+    mls::Vec<Dim> point;
+    for (int d = 0; d < Dim; ++d) point[d] = x[d];
+    const mls::SurfaceSample<Dim> sample = surfaces.query<Dim>(static_cast<int>(region), point);
+    if (!mls::has_surface_geometry(sample.status)) return false;
+    *kappa = sample.curvature;
+    return true;
+  };
+  PetscScalar* jump = nullptr;
+  MLSLS_CALL(VecGetArray(face_jump, &jump));
+  PetscInt p[3];
+  for (p[2] = faces.start[2]; p[2] < faces.start[2] + faces.size[2]; ++p[2])
+    for (p[1] = faces.start[1]; p[1] < faces.start[1] + faces.size[1]; ++p[1])
+      for (p[0] = faces.start[0]; p[0] < faces.start[0] + faces.size[0]; ++p[0])
+        for (int d = 0; d < Dim; ++d) {
+          double& value = jump[Dim * faces.index(p) + d];
+          value = 0.0;
+          bool off_grid = p[d] == 0 || p[d] == grid.cells()[d];  // wall faces carry none
+          for (int e = 0; e < Dim; ++e) off_grid |= e != d && p[e] == grid.cells()[e];
+          if (off_grid) continue;
+          PetscInt lower[3] = {p[0], p[1], p[2]};
+          lower[d] -= 1;
+          const PetscInt L = cells.index(lower), U = cells.index(p);
+          const long a = std::lround(PetscRealPart(local_chi.values()[L]));
+          const long b = std::lround(PetscRealPart(local_chi.values()[U]));
+          if (a == b) continue;
+          if (a < 0 || b < 0 || a >= static_cast<long>(regions.size()) ||
+              b >= static_cast<long>(regions.size()))
+            throw RunError("surface_tension_jumps: a face between regions " + std::to_string(a) +
+                           " and " + std::to_string(b) + " of a table of " +
+                           std::to_string(regions.size()));
+          const double k = interface_count(regions[a].phase, regions[b].phase);
+          if (k == 0.0) continue;
+          ++stats.interface_faces;
+          const double theta = lower_side_fraction(PetscRealPart(local_phi.values()[L]),
+                                                   PetscRealPart(local_phi.values()[U]));
+          std::array<double, 3> x = grid.cell_centre(lower[0], lower[1], lower[2]);
+          x[d] += theta * h;
+          double kappa_a = 0.0, kappa_b = 0.0;
+          const bool has_a = curvature_of(a, x, &kappa_a), has_b = curvature_of(b, x, &kappa_b);
+          double kappa = 0.0;
+          if (has_a && has_b) {
+            kappa = 0.5 * (kappa_a - kappa_b);
+          } else if (has_a || has_b) {
+            kappa = has_a ? kappa_a : -kappa_b;
+            ++stats.one_sided;
+          } else {
+            ++stats.no_curvature;
+            continue;
+          }
+          value = -k * gamma * kappa;  // p(upper) - p(lower) = p_b - p_a
+        }
+  MLSLS_CALL(VecRestoreArray(face_jump, &jump));
+  long long counts[3] = {stats.interface_faces, stats.one_sided, stats.no_curvature};
+  MPI_Allreduce(MPI_IN_PLACE, counts, 3, MPI_LONG_LONG, MPI_SUM, grid.comm());
+  stats.interface_faces = counts[0];
+  stats.one_sided = counts[1];
+  stats.no_curvature = counts[2];
+  return stats;
+}
+
+}  // namespace
+
+SurfaceTensionStats surface_tension_jumps(const Grid& grid, const TrackingParameters& tracking,
+                                          const Particles& particles, const RegionTable& regions,
+                                          Vec chi, Vec phi, double surface_tension, Vec face_jump) {
+  const RegionSurfaces surfaces(grid, tracking, particles, static_cast<int>(regions.size()));
+  return grid.dim() == 2 ? jumps<2>(grid, surfaces, regions, chi, phi, surface_tension, face_jump)
+                         : jumps<3>(grid, surfaces, regions, chi, phi, surface_tension, face_jump);
+}
+
+}  // namespace mlsls

@@ -1,0 +1,105 @@
+// Surface-tension jumps from the MLS curvature of the tracked particles, through the
+// variable-density projection: the static drop of VALIDATION.md "Flow". A drop of radius R at
+// D/h = 25.6 with density ratio 1000, zero velocity, one projection: the pressure inside minus
+// outside is the Laplace jump gamma (d - 1) / R within 1% (the bar), and the velocity that the
+// discrete curvature's variation leaves behind is reported in capillary units.
+#include <gtest/gtest.h>
+#include <petscdmda.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "mlsls/app/simulation.hpp"
+#include "mlsls/core/error.hpp"
+#include "mlsls/flow/pressure_projection.hpp"
+#include "mlsls/flow/surface_tension.hpp"
+#include "mlsls/levelset/tracking.hpp"
+#include "support/test_support.hpp"
+
+namespace mlsls {
+namespace {
+
+struct DropResult {
+  double laplace_error = 0.0;       // (p_centre - p_corner) / (gamma (d-1) / R) - 1
+  double max_velocity = 0.0;        // |u| after one projection, m/s
+  double capillary_velocity = 0.0;  // u_cap = sqrt(gamma / (rho_liquid R))
+  SurfaceTensionStats stats;
+};
+
+DropResult static_drop(int dim) {
+  const double radius = 0.2, gamma = 0.07, h = 2.0 * radius / 25.6;
+  const int cells = static_cast<int>(std::lround(1.0 / h));
+  const std::string centre = dim == 2 ? "0.5,0.5," : "0.5,0.5,0.5,";
+  const Parameters p = testing::parameters_from(
+      "-dim " + std::to_string(dim) + " -grid_cells " + std::to_string(cells) +
+      " -scene primitives -scene_spheres " + centre + std::to_string(radius) +
+      " -scene_sphere_phase liquid -scene_ambient_phase gas -liquid_density 1000 "
+      "-gas_density 1 -surface_tension 0.07 -output_every 0 -output_dir " +
+      testing::scratch_directory("static_drop_" + std::to_string(dim) + "d"));
+  Simulation simulation(PETSC_COMM_WORLD, p);
+  simulation.initialize();
+  const Grid& grid = simulation.grid();
+
+  Particles particles = simulation.particles();
+  const ParticleExchange exchange(grid);
+  exchange.exchange_halo(particles, tracking_halo_width(grid, p.tracking));
+
+  Vec jump = nullptr, density = nullptr, velocity = nullptr, pressure = nullptr;
+  MLSLS_CALL(DMCreateGlobalVector(grid.face_dm(), &jump));
+  MLSLS_CALL(DMCreateGlobalVector(grid.face_dm(), &density));
+  MLSLS_CALL(DMCreateGlobalVector(grid.face_dm(), &velocity));
+  MLSLS_CALL(DMCreateGlobalVector(grid.cell_dm(), &pressure));
+  DropResult result;
+  result.stats = surface_tension_jumps(grid, p.tracking, particles, simulation.regions(),
+                                       simulation.chi(), simulation.phi(), gamma, jump);
+  std::vector<double> region_density;
+  for (const Region& r : simulation.regions().rows()) region_density.push_back(r.density);
+  compute_face_density(grid, simulation.phi(), simulation.chi(), region_density, density);
+  MLSLS_CALL(VecSet(velocity, 0.0));
+  MLSLS_CALL(VecSet(pressure, 0.0));
+  PressureProjection projection(grid);
+  projection.set_face_density(density);
+  const double dt = 1e-3;
+  projection.project(dt, velocity, pressure, jump);
+
+  const std::vector<double> p_natural = testing::gather_natural(grid.cell_dm(), pressure);
+  const long n = cells;
+  const long middle = n / 2;  // a cell next to the centre: p is flat inside the drop
+  const long centre_cell = dim == 2 ? middle * n + middle : (middle * n + middle) * n + middle;
+  const double laplace = gamma * (dim - 1) / radius;
+  result.laplace_error = (p_natural[centre_cell] - p_natural[0]) / laplace - 1.0;
+  PetscReal max_velocity = 0.0;
+  MLSLS_CALL(VecNorm(velocity, NORM_INFINITY, &max_velocity));
+  result.max_velocity = max_velocity;
+  result.capillary_velocity = std::sqrt(gamma / (1000.0 * radius));
+  for (Vec v : {jump, density, velocity, pressure}) VecDestroy(&v);
+  return result;
+}
+
+TEST(SurfaceTension, StaticDropHasTheLaplaceJump2D) {
+  const DropResult r = static_drop(2);
+  PetscPrintf(PETSC_COMM_WORLD,
+              "static drop 2D, D/h 25.6, ratio 1000: Laplace jump error %+.3e, %lld interface "
+              "faces (%lld one-sided, %lld without curvature), max |u| after one projection "
+              "(dt 1e-3) %.3e = %.3e u_cap\n",
+              r.laplace_error, r.stats.interface_faces, r.stats.one_sided, r.stats.no_curvature,
+              r.max_velocity, r.max_velocity / r.capillary_velocity);
+  EXPECT_LT(std::fabs(r.laplace_error), 1e-2);  // VALIDATION.md: within 1% at D/h 25.6
+  EXPECT_GT(r.stats.interface_faces, 100);
+  EXPECT_EQ(r.stats.no_curvature, 0);
+}
+
+TEST(SurfaceTension, StaticDropHasTheLaplaceJump3D) {
+  const DropResult r = static_drop(3);
+  PetscPrintf(PETSC_COMM_WORLD,
+              "static drop 3D, D/h 25.6, ratio 1000: Laplace jump error %+.3e, %lld interface "
+              "faces (%lld one-sided, %lld without curvature), max |u| after one projection "
+              "(dt 1e-3) %.3e = %.3e u_cap\n",
+              r.laplace_error, r.stats.interface_faces, r.stats.one_sided, r.stats.no_curvature,
+              r.max_velocity, r.max_velocity / r.capillary_velocity);
+  EXPECT_LT(std::fabs(r.laplace_error), 1e-2);
+  EXPECT_EQ(r.stats.no_curvature, 0);
+}
+
+}  // namespace
+}  // namespace mlsls
