@@ -50,3 +50,4 @@ target_compile_definitions(test_zalesak PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE
 add_subdirectory(cli)
 # ParaView opens what we write (skipped where pvpython is not installed).
 add_subdirectory(paraview)
+mlsls_add_mpi_test(test_static_drop SOURCES validation/test_static_drop.cpp)

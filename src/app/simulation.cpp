@@ -22,6 +22,8 @@ Simulation::Simulation(MPI_Comm comm, const Parameters& parameters)
   stage_advect_particles_ = log_stage("advect_particles");
   stage_particles_to_grid_ = log_stage("particles_to_grid");
   stage_grid_to_particles_ = log_stage("grid_to_particles");
+  stage_advect_velocity_ = log_stage("advect_velocity");
+  stage_projection_ = log_stage("projection");
   grid_ = std::make_unique<Grid>(comm, parameters_);
   auto create = [&](DM dm, const char* name, Vec* v) {
     MLSLS_CALL(DMCreateGlobalVector(dm, v));
@@ -37,6 +39,11 @@ Simulation::Simulation(MPI_Comm comm, const Parameters& parameters)
   field_writer_ = std::make_unique<FieldWriter>(*grid_, parameters_.output_dir);
   region_csv_ = std::make_unique<RegionCsv>(comm, parameters_.output_dir);
   exchange_ = std::make_unique<ParticleExchange>(*grid_);
+  if (parameters_.flow) {
+    create(grid_->face_dm(), "face_density", &face_density_);
+    create(grid_->face_dm(), "face_jump", &face_jump_);
+    projection_ = std::make_unique<PressureProjection>(*grid_);
+  }
   monitor_tracking_ = parameters_.tracking.monitor;
   if (parameters_.tracking.enabled) {
     level_sets_ = std::make_unique<RegionalLevelSets>(*grid_);
@@ -46,12 +53,14 @@ Simulation::Simulation(MPI_Comm comm, const Parameters& parameters)
 }
 
 Simulation::~Simulation() {
-  for (Vec* v : {&chi_, &phi_, &pressure_, &density_, &face_velocity_, &cell_velocity_})
+  projection_.reset();
+  for (Vec* v : {&chi_, &phi_, &pressure_, &density_, &face_velocity_, &cell_velocity_,
+                 &face_density_, &face_jump_})
     VecDestroy(v);
 }
 
 bool Simulation::evolves() const {
-  return parameters_.prescribed_velocity != PrescribedVelocity::none;
+  return parameters_.flow || parameters_.prescribed_velocity != PrescribedVelocity::none;
 }
 
 void Simulation::initialize() {
@@ -128,12 +137,20 @@ void Simulation::apply_prescribed_velocity(double t) {
 }
 
 void Simulation::step() {
-  // Velocity u_G for this step: the analytic field at t^{n+1/2} (midpoint rule) when one is
-  // prescribed. The flow solver (5.1) slots in here when it lands.
+  // Velocity u_G for this step: from the flow solver (5.1) with -flow, else the analytic
+  // field at t^{n+1/2} (midpoint rule) when one is prescribed.
   const double start = MPI_Wtime();
   dt_ = compute_time_step();
-  apply_prescribed_velocity(time_ + 0.5 * dt_);
-  check_finite("prescribed_velocity");
+  if (!(dt_ > 0.0))
+    throw RunError("step " + std::to_string(step_ + 1) +
+                   ": no time left to -end_time (t = " + std::to_string(time_) + " s)");
+  if (parameters_.flow) {
+    solve_flow();
+    check_finite("flow");
+  } else {
+    apply_prescribed_velocity(time_ + 0.5 * dt_);
+    check_finite("prescribed_velocity");
+  }
   if (level_sets_) track_interfaces();
   time_ += dt_;
   ++step_;
@@ -142,12 +159,15 @@ void Simulation::step() {
 
 StageTimes Simulation::stage_times() const {
   StageTimes worst = stage_seconds_;
-  double* fields[] = {&worst.prescribed_velocity, &worst.advect_particles, &worst.particles_to_grid,
-                      &worst.grid_to_particles,   &worst.write_output,     &worst.step};
-  double seconds[6];
-  for (int f = 0; f < 6; ++f) seconds[f] = *fields[f];
-  MPI_Allreduce(MPI_IN_PLACE, seconds, 6, MPI_DOUBLE, MPI_MAX, comm_);
-  for (int f = 0; f < 6; ++f) *fields[f] = seconds[f];
+  double* fields[] = {&worst.prescribed_velocity, &worst.advect_particles,
+                      &worst.particles_to_grid,   &worst.grid_to_particles,
+                      &worst.advect_velocity,     &worst.projection,
+                      &worst.write_output,        &worst.step};
+  constexpr int kFields = sizeof(fields) / sizeof(fields[0]);
+  double seconds[kFields];
+  for (int f = 0; f < kFields; ++f) seconds[f] = *fields[f];
+  MPI_Allreduce(MPI_IN_PLACE, seconds, kFields, MPI_DOUBLE, MPI_MAX, comm_);
+  for (int f = 0; f < kFields; ++f) *fields[f] = seconds[f];
   return worst;
 }
 
@@ -233,7 +253,8 @@ void Simulation::run() {
                 "step %6d  t %.6e s  dt %.3e s  CFL %.3f  regions %zu  particles %lld  "
                 "solver_its %d  wall %.3e s/step  left %.1f s\n",
                 static_cast<int>(step_), time_, dt_, max_speed * dt_ / grid_->h(), regions_.size(),
-                tracking_stats_.particles, 0, wall, per_step * std::max(0.0, steps_left));
+                tracking_stats_.particles, static_cast<int>(solver_iterations_), wall,
+                per_step * std::max(0.0, steps_left));
     const bool last = !(time_ < p.end_time - end_tolerance && step_ < p.max_steps);
     if ((p.output_every > 0 && step_ % p.output_every == 0) || last) write_output();
     if ((p.checkpoint_every > 0 && step_ % p.checkpoint_every == 0) || last) write_checkpoint_now();

@@ -1,6 +1,7 @@
 // Time step: the advection CFL limit dt <= CFL h / max|u|, bounded by -max_dt and by the
-// time left to -end_time. (The capillary and gravity limits join with the flow solver.)
+// time left to -end_time; with -flow also the capillary and gravity limits.
 #include <algorithm>
+#include <cmath>
 
 #include "mlsls/app/simulation.hpp"
 #include "mlsls/core/error.hpp"
@@ -28,7 +29,18 @@ double Simulation::compute_time_step() const {
     MLSLS_CALL(VecNorm(face_velocity_, NORM_INFINITY, &max_speed));
   }
   double dt = p.max_dt;
-  if (max_speed > 0.0) dt = std::min(dt, p.cfl * grid_->h() / max_speed);
+  const double h = grid_->h();
+  if (max_speed > 0.0) dt = std::min(dt, p.cfl * h / max_speed);
+  if (p.flow) {
+    // Capillary waves (Brackbill et al.): dt <= sqrt((rho_l + rho_g) h^3 / (4 pi gamma)).
+    if (p.surface_tension > 0.0)
+      dt = std::min(dt, std::sqrt((p.liquid_density + p.gas_density) * h * h * h /
+                                  (4.0 * M_PI * p.surface_tension)));
+    // Gravity: a body starting from rest falls at most CFL h in one step, g dt^2 / 2 <= CFL h.
+    const double g = std::sqrt(p.gravity[0] * p.gravity[0] + p.gravity[1] * p.gravity[1] +
+                               p.gravity[2] * p.gravity[2]);
+    if (g > 0.0) dt = std::min(dt, std::sqrt(2.0 * p.cfl * h / g));
+  }
   const double left = p.end_time - time_;
   // Take the remainder in one step rather than leave a sliver for the next.
   if (dt >= left || left - dt < 1e-6 * dt) dt = left;

@@ -192,6 +192,14 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
                                 kVelocityNames, 4, kVelocityNames[index], &index, nullptr));
     p.prescribed_velocity = static_cast<PrescribedVelocity>(index);
   }
+  {
+    PetscBool flow = p.flow ? PETSC_TRUE : PETSC_FALSE;
+    PetscCall(PetscOptionsBool("-flow",
+                               "Solve the multiphase flow (paper 5.1: MacCormack advection, "
+                               "gravity, surface-tension jumps, variable-density projection)",
+                               nullptr, flow, &flow, nullptr));
+    p.flow = flow == PETSC_TRUE;
+  }
   PetscCall(PetscOptionsReal(
       "-vortex_period",
       "Period T of the prescribed velocity: single vortex and Enright fields, one turn of "
@@ -338,6 +346,10 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   require(p.gas_density > 0, "-gas_density: must be positive");
   require(p.surface_tension >= 0, "-surface_tension: must be >= 0");
   require(p.vortex_period > 0, "-vortex_period: must be positive");
+  require(!(p.flow && p.prescribed_velocity != PrescribedVelocity::none),
+          "-flow: the flow solver and -prescribed_velocity exclude each other");
+  require(!(p.flow && p.surface_tension > 0 && !p.tracking.enabled),
+          "-flow: surface tension needs the curvature of the tracked particles (-tracking)");
   require(!(p.prescribed_velocity == PrescribedVelocity::single_vortex && p.dim != 2),
           "-prescribed_velocity single_vortex: 2D only (use -dim 2)");
   require(!(p.prescribed_velocity == PrescribedVelocity::enright_deformation && p.dim != 3),

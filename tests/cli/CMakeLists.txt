@@ -32,6 +32,10 @@ mlsls_cli_error(sphere_cut_outside_domain "-scene_sphere_cuts: box 1 .* falls ou
                 -scene primitives -scene_spheres 0.5,0.75,0.15 -scene_sphere_cuts 0.475,0.6,0.525,1.2)
 mlsls_cli_error(overlapping_bubbles "overlap" -scene primitives -scene_spheres 0.4,0.5,0.1,0.45,0.5,0.1)
 mlsls_cli_error(missing_restart "-restart: cannot open" -restart ${CLI_DIR}/nothere.h5)
+mlsls_cli_error(flow_and_prescribed "-flow: the flow solver and -prescribed_velocity exclude"
+                -flow -prescribed_velocity solid_rotation)
+mlsls_cli_error(flow_without_tracking "-flow: surface tension needs the curvature" -flow
+                -tracking 0)
 
 add_test(NAME cli.failed_runs_leave_output_untouched
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/untouched_output.sh ${MLSLS_MPIEXEC}

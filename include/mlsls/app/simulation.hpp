@@ -8,6 +8,7 @@
 #include <string>
 
 #include "mlsls/core/parameters.hpp"
+#include "mlsls/flow/pressure_projection.hpp"
 #include "mlsls/grid/grid.hpp"
 #include "mlsls/grid/regions.hpp"
 #include "mlsls/io/output.hpp"
@@ -25,8 +26,10 @@ struct StageTimes {
   double advect_particles = 0.0;
   double particles_to_grid = 0.0;  // with the interior redistance of phi_G
   double grid_to_particles = 0.0;
-  double write_output = 0.0;  // fields, surfaces, particles, region rows and checkpoints
-  double step = 0.0;          // whole calls of step()
+  double advect_velocity = 0.0;  // with gravity (-flow)
+  double projection = 0.0;       // surface-tension jumps, face densities, pressure solve
+  double write_output = 0.0;     // fields, surfaces, particles, region rows and checkpoints
+  double step = 0.0;             // whole calls of step()
 };
 
 class Simulation {
@@ -105,6 +108,14 @@ class Simulation {
   PetscLogStage stage_setup_ = 0, stage_prescribed_velocity_ = 0, stage_write_output_ = 0;
   PetscLogStage stage_advect_particles_ = 0, stage_particles_to_grid_ = 0;
   PetscLogStage stage_grid_to_particles_ = 0;
+  PetscLogStage stage_advect_velocity_ = 0, stage_projection_ = 0;
+
+  // Flow (paper 5.1), with -flow.
+  void solve_flow();  // flow_step.cpp
+  std::unique_ptr<PressureProjection> projection_;
+  Vec face_density_ = nullptr;  // rho_f of the projection
+  Vec face_jump_ = nullptr;     // [p] = k gamma kappa on interface faces
+  PetscInt solver_iterations_ = 0;
   StageTimes stage_seconds_;  // this rank's
 };
 

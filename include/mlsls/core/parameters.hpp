@@ -64,6 +64,7 @@ struct Parameters {
   double gas_density = 1.2;                         // kg/m^3
   double surface_tension = 0.0728;                  // N/m, liquid-gas; a gas-gas film carries 2x
   PrescribedVelocity prescribed_velocity = PrescribedVelocity::none;
+  bool flow = false;  // solve the multiphase flow (5.1); opt-in until its validation lands
   double vortex_period = 8.0;         // s; period T of the prescribed velocity (a turn)
   std::string output_dir = "output";  // output directory
   PetscInt output_every = 10;         // steps between field outputs; 0: first and last only
