@@ -32,10 +32,17 @@ double Simulation::compute_time_step() const {
   const double h = grid_->h();
   if (max_speed > 0.0) dt = std::min(dt, p.cfl * h / max_speed);
   if (p.flow) {
-    // Capillary waves (Brackbill et al.): dt <= sqrt((rho_l + rho_g) h^3 / (4 pi gamma)).
-    if (p.surface_tension > 0.0)
-      dt = std::min(dt, std::sqrt((p.liquid_density + p.gas_density) * h * h * h /
-                                  (4.0 * M_PI * p.surface_tension)));
+    // Capillary waves (Brackbill et al.): dt <= sqrt((rho_1 + rho_2) h^3 / (4 pi k gamma)) for
+    // each kind of interface the scene has: liquid-gas (k = 1), and gas-gas films (k = 2).
+    if (p.surface_tension > 0.0) {
+      int gas = 0, liquid = 0;
+      for (const Region& r : regions_.rows()) (r.phase == Phase::gas ? gas : liquid) += 1;
+      auto capillary = [&](double density_sum, double k) {
+        return std::sqrt(density_sum * h * h * h / (4.0 * M_PI * k * p.surface_tension));
+      };
+      if (gas > 0 && liquid > 0) dt = std::min(dt, capillary(p.liquid_density + p.gas_density, 1));
+      if (gas > 1) dt = std::min(dt, capillary(2.0 * p.gas_density, 2));
+    }
     // Gravity: a body starting from rest falls at most CFL h in one step, g dt^2 / 2 <= CFL h.
     const double g = std::sqrt(p.gravity[0] * p.gravity[0] + p.gravity[1] * p.gravity[1] +
                                p.gravity[2] * p.gravity[2]);
