@@ -3,8 +3,11 @@
 //   u* += dt g                       gravity
 //   J_f = k gamma kappa              surface-tension jumps from the MLS curvature at x_theta
 //   rho_f                            face densities by the length fraction theta
+//   s_i                              divergence control: a source per region (Kim 2007)
 //   u^{n+1} = u* - dt/rho_f (grad p - J)   with div u^{n+1} = 0   (flow/pressure_projection)
 // The interfaces then move with u^{n+1} (track_interfaces).
+#include <cmath>
+
 #include "mlsls/app/simulation.hpp"
 #include "mlsls/core/error.hpp"
 #include "mlsls/flow/advect_velocity.hpp"
@@ -32,11 +35,37 @@ void Simulation::solve_flow() {
     surface_tension_jumps(*grid_, p.tracking, with_halo, regions_, chi_, phi_, p.surface_tension,
                           face_jump_);
   }
+  // Divergence control (Kim et al. 2007): each region's volume error x = (V - V0) / V0
+  // drives a source div u = -(k_p x + k_i integral x dt) in its cells, a PI controller with
+  // Kim's gains k_p = 2.3 / (25 dt), k_i = (k_p / 8.4)^2.
+  update_derived_fields();  // current region volumes
+  const double k_p = 2.3 / (25.0 * dt_), k_i = (k_p / 8.4) * (k_p / 8.4);
+  std::vector<double> source(regions_.size(), 0.0);
+  for (size_t r = 0; r < regions_.size(); ++r) {
+    Region& region = regions_[r];
+    if (!(region.target_volume > 0.0)) continue;
+    const double error = (region.volume - region.target_volume) / region.target_volume;
+    region.divergence_control += error * dt_;
+    source[r] = -(k_p * error + k_i * region.divergence_control);
+  }
+  {
+    const PetscScalar* region_of = nullptr;
+    PetscScalar* s = nullptr;
+    MLSLS_CALL(VecGetArrayRead(chi_, &region_of));
+    MLSLS_CALL(VecGetArray(target_divergence_, &s));
+    for (PetscInt c = 0; c < grid_->owned().count(); ++c) {
+      const long r = std::lround(PetscRealPart(region_of[c]));
+      s[c] = r >= 0 && r < static_cast<long>(source.size()) ? source[r] : 0.0;
+    }
+    MLSLS_CALL(VecRestoreArray(target_divergence_, &s));
+    MLSLS_CALL(VecRestoreArrayRead(chi_, &region_of));
+  }
   std::vector<double> density;
   for (const Region& r : regions_.rows()) density.push_back(r.density);
   compute_face_density(*grid_, phi_, chi_, density, face_density_);
   projection_->set_face_density(face_density_);
-  const PressureSolveStats stats = projection_->project(dt_, face_velocity_, pressure_, face_jump_);
+  const PressureSolveStats stats =
+      projection_->project(dt_, face_velocity_, pressure_, face_jump_, target_divergence_);
   solver_iterations_ = stats.iterations;
   MLSLS_CALL(PetscLogStagePop());
   stage_seconds_.projection += MPI_Wtime() - start;

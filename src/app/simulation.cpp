@@ -42,6 +42,7 @@ Simulation::Simulation(MPI_Comm comm, const Parameters& parameters)
   if (parameters_.flow) {
     create(grid_->face_dm(), "face_density", &face_density_);
     create(grid_->face_dm(), "face_jump", &face_jump_);
+    create(grid_->cell_dm(), "target_divergence", &target_divergence_);
     projection_ = std::make_unique<PressureProjection>(*grid_);
   }
   monitor_tracking_ = parameters_.tracking.monitor;
@@ -55,7 +56,7 @@ Simulation::Simulation(MPI_Comm comm, const Parameters& parameters)
 Simulation::~Simulation() {
   projection_.reset();
   for (Vec* v : {&chi_, &phi_, &pressure_, &density_, &face_velocity_, &cell_velocity_,
-                 &face_density_, &face_jump_})
+                 &face_density_, &face_jump_, &target_divergence_})
     VecDestroy(v);
 }
 

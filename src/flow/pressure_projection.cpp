@@ -205,7 +205,8 @@ void PressureProjection::assemble_operator() {
   MLSLS_CALL(MatAssemblyEnd(operator_, MAT_FINAL_ASSEMBLY));
 }
 
-void PressureProjection::build_rhs(double dt, Vec face_velocity, Vec face_jump) {
+void PressureProjection::build_rhs(double dt, Vec face_velocity, Vec face_jump,
+                                   Vec target_divergence) {
   const int dim = grid_.dim();
   const double h = grid_.h();
   const ArrayBox faces = ghosted_box(grid_.face_dm(), dim);
@@ -219,6 +220,8 @@ void PressureProjection::build_rhs(double dt, Vec face_velocity, Vec face_jump) 
   MLSLS_CALL(VecGetArrayRead(local_face_density_, &rho));
   PetscScalar* b = nullptr;
   MLSLS_CALL(VecGetArray(rhs_, &b));
+  const PetscScalar* source = nullptr;
+  if (target_divergence) MLSLS_CALL(VecGetArrayRead(target_divergence, &source));
   PetscInt c[3];
   for (c[2] = owned.begin[2]; c[2] < owned.end[2]; ++c[2])
     for (c[1] = owned.begin[1]; c[1] < owned.end[1]; ++c[1])
@@ -236,8 +239,11 @@ void PressureProjection::build_rhs(double dt, Vec face_velocity, Vec face_jump) 
             flux += side * h * velocity.values()[f];
             if (jump && !wall) jump_term += side * jump->values()[f] / rho[f];
           }
-        b[cells.index(c)] = -flux / dt - jump_term;
+        // div u = s instead of 0 where a target divergence s is given (divergence control).
+        const double target = source ? h * h * PetscRealPart(source[cells.index(c)]) : 0.0;
+        b[cells.index(c)] = (target - flux) / dt - jump_term;
       }
+  if (target_divergence) MLSLS_CALL(VecRestoreArrayRead(target_divergence, &source));
   MLSLS_CALL(VecRestoreArray(rhs_, &b));
   MLSLS_CALL(VecRestoreArrayRead(local_face_density_, &rho));
 }
@@ -287,7 +293,7 @@ void PressureProjection::update_velocity(double dt, Vec face_velocity, Vec press
 }
 
 PressureSolveStats PressureProjection::project(double dt, Vec face_velocity, Vec pressure,
-                                               Vec face_jump) {
+                                               Vec face_jump, Vec target_divergence) {
   PressureSolveStats stats;
   PetscLogDouble start = 0.0;
   PetscTime(&start);
@@ -301,7 +307,7 @@ PressureSolveStats PressureProjection::project(double dt, Vec face_velocity, Vec
     stats.setup_seconds = elapsed_since(start);
     PetscTime(&start);
   }
-  build_rhs(dt, face_velocity, face_jump);
+  build_rhs(dt, face_velocity, face_jump, target_divergence);
   // A closed box fixes p up to a constant; the right-hand side must be orthogonal to it
   // (it is up to round-off: each interior face enters two cells with opposite signs).
   if (constants_) MLSLS_CALL(MatNullSpaceRemove(constants_, rhs_));

@@ -59,7 +59,7 @@ void fill_faces(const Grid& grid, Vec v, const FaceFunction& value) {
 }
 
 // Largest |div u| over the cells, counting wall faces as they are stored.
-double max_divergence(const Grid& grid, Vec face_velocity) {
+double max_divergence(const Grid& grid, Vec face_velocity, Vec target = nullptr) {
   const int dim = grid.dim();
   Vec local = nullptr;
   DMGetLocalVector(grid.face_dm(), &local);
@@ -74,6 +74,9 @@ double max_divergence(const Grid& grid, Vec face_velocity) {
   };
   const PetscScalar* u = nullptr;
   VecGetArrayRead(local, &u);
+  const PetscScalar* s_target = nullptr;
+  if (target) VecGetArrayRead(target, &s_target);
+  PetscInt owned_index = 0;
   double worst = 0.0;
   const CellRange& o = grid.owned();
   for (PetscInt k = o.begin[2]; k < o.end[2]; ++k)
@@ -83,8 +86,12 @@ double max_divergence(const Grid& grid, Vec face_velocity) {
         const PetscInt up[3] = {index(i + 1, j, k), index(i, j + 1, k), index(i, j, k + 1)};
         double divergence = 0.0;
         for (int d = 0; d < dim; ++d) divergence += u[dim * up[d] + d] - u[dim * c + d];
-        worst = std::max(worst, std::fabs(divergence) / grid.h());
+        divergence /= grid.h();
+        if (target) divergence -= s_target[owned_index];
+        ++owned_index;
+        worst = std::max(worst, std::fabs(divergence));
       }
+  if (target) VecRestoreArrayRead(target, &s_target);
   VecRestoreArrayRead(local, &u);
   DMRestoreLocalVector(grid.face_dm(), &local);
   MPI_Allreduce(MPI_IN_PLACE, &worst, 1, MPI_DOUBLE, MPI_MAX, grid.comm());
@@ -140,6 +147,10 @@ void set_drop(const Grid& grid, const Drop& drop, Fields& f) {
   compute_face_density(grid, f.phi, f.chi, kGasAndLiquid, f.density);
 }
 
+double drop_or_gas(const Grid& grid, const std::array<PetscInt, 3>& c, double drop, double gas) {
+  return Drop{}.inside(grid, c) ? drop : gas;
+}
+
 // 1. A random face field, projected, is divergence-free in the max norm, relative to its
 // divergence before. CG stops at ||h^2 div u||_2 <= 1e-10 ||h^2 div u*||_2, so the max norm
 // is below 1e-10 sqrt(cells) <= 1e-8 at these sizes.
@@ -167,6 +178,29 @@ void check_random_projection(const std::string& options) {
               stats.residual_norm, stats.rhs_norm);
   EXPECT_GT(before, 1.0);
   EXPECT_LT(after / before, 1e-8);
+}
+
+// 1b. With a target divergence per region (divergence control), div u = s: the drop
+// shrinks at s_1 = -0.3 /s and the gas takes up the difference (zero total in a closed box).
+TEST(PressureProjection, MeetsATargetDivergencePerRegion) {
+  Grid grid(PETSC_COMM_WORLD, testing::parameters_from("-dim 2 -grid_cells 48"));
+  Fields f(grid);
+  set_drop(grid, Drop{}, f);
+  PetscReal inside = 0.0;
+  VecSum(f.chi, &inside);
+  const double cells = 48.0 * 48.0, s_drop = -0.3, s_gas = -s_drop * inside / (cells - inside);
+  Vec target = nullptr;
+  DMCreateGlobalVector(grid.cell_dm(), &target);
+  fill_cells(grid, target, [&](const auto& c) { return drop_or_gas(grid, c, s_drop, s_gas); });
+  VecSet(f.velocity, 0.0);
+  PressureProjection projection(grid);
+  projection.set_face_density(f.density);
+  projection.project(1e-3, f.velocity, f.pressure, nullptr, target);
+  const double error = max_divergence(grid, f.velocity, target);
+  PetscPrintf(PETSC_COMM_WORLD, "  target divergence: max|div u - s| = %.3e (|s| = 0.3)\n", error);
+  EXPECT_LT(error, 1e-8 * 0.3);
+  EXPECT_GT(max_abs(f.velocity), 1e-3);  // the drop does shrink
+  VecDestroy(&target);
 }
 
 TEST(PressureProjection, RandomFieldBecomesDivergenceFree2d) {

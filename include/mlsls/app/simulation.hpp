@@ -113,8 +113,9 @@ class Simulation {
   // Flow (paper 5.1), with -flow.
   void solve_flow();  // flow_step.cpp
   std::unique_ptr<PressureProjection> projection_;
-  Vec face_density_ = nullptr;  // rho_f of the projection
-  Vec face_jump_ = nullptr;     // [p] = k gamma kappa on interface faces
+  Vec face_density_ = nullptr;       // rho_f of the projection
+  Vec face_jump_ = nullptr;          // [p] = k gamma kappa on interface faces
+  Vec target_divergence_ = nullptr;  // per cell: its region's divergence-control source
   PetscInt solver_iterations_ = 0;
   StageTimes stage_seconds_;  // this rank's
 };

@@ -81,13 +81,16 @@ class PressureProjection {
   // minus that from the -axis cell; wall faces' jumps are ignored. In a closed box the
   // pressure is returned with zero mean, and the wall faces' velocities are set to zero.
   // Throws RunError when the solver diverges.
-  PressureSolveStats project(double dt, Vec face_velocity, Vec pressure, Vec face_jump = nullptr);
+  // target_divergence (grid.cell_dm(), or null for zero): div u = s per cell, 1/s, the
+  // per-region source of divergence control; in a closed box its mean is removed.
+  PressureSolveStats project(double dt, Vec face_velocity, Vec pressure, Vec face_jump = nullptr,
+                             Vec target_divergence = nullptr);
 
   KSP ksp() const { return ksp_; }
 
  private:
   void assemble_operator();
-  void build_rhs(double dt, Vec face_velocity, Vec face_jump);
+  void build_rhs(double dt, Vec face_velocity, Vec face_jump, Vec target_divergence);
   void update_velocity(double dt, Vec face_velocity, Vec pressure, Vec face_jump);
 
   const Grid& grid_;
