@@ -232,8 +232,9 @@ void Simulation::check_finite(const char* stage) const {
 void Simulation::run() {
   if (!evolves()) {
     PetscPrintf(comm_,
-                "mlsls: no enabled stage evolves this scene yet (the flow solver is not built; "
-                "-prescribed_velocity moves the geometry); wrote the initial state\n");
+                "mlsls: no enabled stage evolves this scene (the flow solver is opt-in with -flow "
+                "until its validation lands; -prescribed_velocity moves the geometry); wrote the "
+                "initial state\n");
     write_checkpoint_now();
     return;
   }
