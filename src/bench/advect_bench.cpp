@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "bench_options.hpp"
 #include "mlsls/core/error.hpp"
 #include "mlsls/core/parameters.hpp"
 #include "mlsls/flow/advect_velocity.hpp"
@@ -16,26 +17,6 @@
 
 namespace mlsls::bench {
 namespace {
-
-template <typename T>
-bool parse_list(const std::string& text, std::vector<T>& values) {
-  values.clear();
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    std::stringstream field(item);
-    T value;
-    if (!(field >> value) || !field.eof()) return false;
-    values.push_back(value);
-  }
-  return !values.empty();
-}
-
-template <typename T>
-bool parse_value(const std::string& text, T& value) {
-  std::stringstream field(text);
-  return static_cast<bool>(field >> value) && field.eof();
-}
 
 // The cellular flow u = (sin(pi x) cos(pi y), -cos(pi x) sin(pi y), 0) of the unit box:
 // u.n = 0 on every wall.
@@ -100,15 +81,6 @@ Row run_one(const AdvectBenchOptions& options, long cells, const std::string& sc
                          (options.dim * std::pow(static_cast<double>(cells), options.dim));
   MLSLS_CALL(VecDestroy(&u));
   return row;
-}
-
-void emit(std::FILE* out, const std::string& text) {
-  int rank = 0;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  if (rank == 0) {
-    std::fputs(text.c_str(), out);
-    std::fflush(out);
-  }
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "bench_options.hpp"
 #include "mlsls/core/error.hpp"
 #include "mlsls/core/parameters.hpp"
 #include "mlsls/flow/pressure_projection.hpp"
@@ -19,45 +20,6 @@
 
 namespace mlsls::bench {
 namespace {
-
-template <typename T>
-bool parse_list(const std::string& text, std::vector<T>& values) {
-  values.clear();
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    std::stringstream field(item);
-    T value;
-    if (!(field >> value) || !field.eof()) return false;
-    values.push_back(value);
-  }
-  return !values.empty();
-}
-
-template <typename T>
-bool parse_value(const std::string& text, T& value) {
-  std::stringstream field(text);
-  return static_cast<bool>(field >> value) && field.eof();
-}
-
-// The options of one solver choice, in a database of their own for its run.
-class ScopedOptions {
- public:
-  explicit ScopedOptions(const std::string& options) {
-    MLSLS_CALL(PetscOptionsCreate(&options_));
-    MLSLS_CALL(PetscOptionsInsertString(options_, options.c_str()));
-    MLSLS_CALL(PetscOptionsPush(options_));
-  }
-  ~ScopedOptions() {
-    PetscOptionsPop();
-    PetscOptionsDestroy(&options_);
-  }
-  ScopedOptions(const ScopedOptions&) = delete;
-  ScopedOptions& operator=(const ScopedOptions&) = delete;
-
- private:
-  PetscOptions options_ = nullptr;
-};
 
 // Uniform in [-1, 1) from a global face and a seed (splitmix64): rank-independent.
 double random_of_face(std::uint64_t seed, int axis, PetscInt i, PetscInt j, PetscInt k) {
@@ -208,15 +170,6 @@ Row run_one(const PressureBenchOptions& options, long n, const std::string& solv
   }
   for (Vec* v : {&phi, &chi, &pressure, &velocity, &density}) VecDestroy(v);
   return row;
-}
-
-void emit(std::FILE* out, const std::string& text) {
-  int rank = 0;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  if (rank == 0) {
-    std::fputs(text.c_str(), out);
-    std::fflush(out);
-  }
 }
 
 }  // namespace

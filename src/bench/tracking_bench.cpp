@@ -11,6 +11,7 @@
 #include <optional>
 #include <sstream>
 
+#include "bench_options.hpp"
 #include "mlsls/app/simulation.hpp"
 #include "mlsls/core/error.hpp"
 #include "mlsls/core/parameters.hpp"
@@ -31,45 +32,6 @@ constexpr double kRegionsPerimeterRadius = 0.48;  // n r
 constexpr long kRegionsDefaultCells = 512;
 constexpr long kRegionsDefaultSteps = 20;
 
-template <typename T>
-bool parse_list(const std::string& text, std::vector<T>& values) {
-  values.clear();
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    std::stringstream field(item);
-    T value;
-    if (!(field >> value) || !field.eof()) return false;
-    values.push_back(value);
-  }
-  return !values.empty();
-}
-
-template <typename T>
-bool parse_value(const std::string& text, T& value) {
-  std::stringstream field(text);
-  return static_cast<bool>(field >> value) && field.eof();
-}
-
-// PETSc options for the length of one case, as `mlsls` reads them.
-class ScopedOptions {
- public:
-  explicit ScopedOptions(const std::string& options) {
-    MLSLS_CALL(PetscOptionsCreate(&options_));
-    MLSLS_CALL(PetscOptionsInsertString(options_, options.c_str()));
-    MLSLS_CALL(PetscOptionsPush(options_));
-  }
-  ~ScopedOptions() {
-    PetscOptionsPop();
-    PetscOptionsDestroy(&options_);
-  }
-  ScopedOptions(const ScopedOptions&) = delete;
-  ScopedOptions& operator=(const ScopedOptions&) = delete;
-
- private:
-  PetscOptions options_ = nullptr;
-};
-
 // While a case runs, PetscPrintf to stdout (the Simulation's set-up line) goes to stderr, so
 // that stdout holds the JSON lines alone.
 PetscErrorCode (*petsc_vfprintf)(FILE*, const char[], va_list) = nullptr;
@@ -88,14 +50,6 @@ class StdoutToStderr {
 };
 
 // Writes `text` on rank 0 (not through PetscFPrintf, which StdoutToStderr redirects).
-void emit(std::FILE* out, const std::string& text) {
-  int rank = 0;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  if (rank == 0) {
-    std::fputs(text.c_str(), out);
-    std::fflush(out);
-  }
-}
 
 struct CaseRun {
   std::string name;

@@ -110,6 +110,19 @@ bool region_seen_by_stencil(const SlotView& view, int region, const double x[3])
   return inside && outside;
 }
 
+// Algorithm 1 at x on `region`'s particles in either dimension: the foot x_proj, its normal
+// and the closest particle; false when no fit passes there.
+bool mls_foot(const RegionSurfaces& surfaces, int dim, int region, const double x[3],
+              double foot[3], double normal[3], int* closest) {
+  auto copy = [&](const auto& sample) {
+    if (closest) *closest = sample.closest_particle;
+    for (int d = 0; d < dim; ++d) foot[d] = sample.foot[d], normal[d] = sample.normal[d];
+    return mls::has_surface_geometry(sample.status);
+  };
+  if (dim == 2) return copy(surfaces.query<2>(region, {{x[0], x[1]}}));
+  return copy(surfaces.query<3>(region, {{x[0], x[1], x[2]}}));
+}
+
 // A new particle must lie near the particles it was fitted to, with a normal close to
 // theirs: a quadratic extrapolated a few cells off, or turned over at an under-resolved tip,
 // would plant particles where the region is not.
@@ -220,26 +233,9 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
             double x[3], n[3] = {0, 0, 0};
             random_point_in_cell(id, centre, h, grid.dim(), x);
             double foot[3] = {x[0], x[1], x[2]};
-            bool ok = false;
-            if (grid.dim() == 2) {
-              const mls::SurfaceSample<2> sample = surfaces.query<2>(region, {{x[0], x[1]}});
-              ok = mls::has_surface_geometry(sample.status) &&
-                   near_closest(surfaces, region, sample.closest_particle, sample.foot.component,
-                                sample.normal.component, grid.dim(), h);
-              for (int d = 0; d < 2 && ok; ++d) {
-                foot[d] = sample.foot[d];
-                n[d] = sample.normal[d];
-              }
-            } else {
-              const mls::SurfaceSample<3> sample = surfaces.query<3>(region, {{x[0], x[1], x[2]}});
-              ok = mls::has_surface_geometry(sample.status) &&
-                   near_closest(surfaces, region, sample.closest_particle, sample.foot.component,
-                                sample.normal.component, grid.dim(), h);
-              for (int d = 0; d < 3 && ok; ++d) {
-                foot[d] = sample.foot[d];
-                n[d] = sample.normal[d];
-              }
-            }
+            int closest = -1;
+            const bool ok = mls_foot(surfaces, grid.dim(), region, x, foot, n, &closest) &&
+                            near_closest(surfaces, region, closest, foot, n, grid.dim(), h);
             if (!ok) continue;
             const double raw_correction = interpolate_correction(view, foot);
             if (std::fabs(raw_correction) > kDisagreementLimit * h) continue;  // as above
@@ -295,18 +291,8 @@ void settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters& t, int
         const size_t p = surfaces.origin(k);
         if (p >= particles.owned) continue;
         double foot[3] = {0, 0, 0}, normal[3] = {0, 0, 0};
-        bool ok = false;
-        if (grid.dim() == 2) {
-          const mls::SurfaceSample<2> sample =
-              surfaces.query<2>(region, {{sorted.position[0][k], sorted.position[1][k]}});
-          ok = mls::has_surface_geometry(sample.status);
-          for (int d = 0; d < 2 && ok; ++d) foot[d] = sample.foot[d], normal[d] = sample.normal[d];
-        } else {
-          const mls::SurfaceSample<3> sample = surfaces.query<3>(
-              region, {{sorted.position[0][k], sorted.position[1][k], sorted.position[2][k]}});
-          ok = mls::has_surface_geometry(sample.status);
-          for (int d = 0; d < 3 && ok; ++d) foot[d] = sample.foot[d], normal[d] = sample.normal[d];
-        }
+        const double x[3] = {sorted.position[0][k], sorted.position[1][k], sorted.position[2][k]};
+        const bool ok = mls_foot(surfaces, grid.dim(), region, x, foot, normal, nullptr);
         double d2 = 0.0;
         for (int d = 0; d < grid.dim(); ++d)
           d2 += (foot[d] - sorted.position[d][k]) * (foot[d] - sorted.position[d][k]);

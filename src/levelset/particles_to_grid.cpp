@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "mlsls/core/error.hpp"
+#include "mlsls/grid/dmda_arrays.hpp"
 #include "mlsls/levelset/redistance.hpp"
 #include "mlsls/levelset/region_surfaces.hpp"
 #include "mlsls/levelset/tracking.hpp"
@@ -118,78 +119,113 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
   }
 }
 
+// Indicator values (region indices; -1 for none) of the 3^dim neighbourhood of owned cells,
+// from a ghosted copy: cells beyond a wall read -1.
+class Neighbourhood {
+ public:
+  Neighbourhood(const Grid& grid, Vec values)
+      : grid_(grid),
+        copy_(grid.cell_dm(), values, -1.0),
+        box_(ghosted_box(grid.cell_dm(), grid.dim())) {}
+
+  // f(value) for every cell of the neighbourhood of owned cell c (c itself too with
+  // include_self) that holds a region.
+  template <typename F>
+  void visit(size_t c, bool include_self, F f) const {
+    const CellRange& owned = grid_.owned();
+    const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];
+    const PetscInt i = owned.begin[0] + static_cast<PetscInt>(c) % nx,
+                   j = owned.begin[1] + (static_cast<PetscInt>(c) / nx) % ny,
+                   k = owned.begin[2] + static_cast<PetscInt>(c) / (nx * ny);
+    const int reach_z = grid_.dim() == 3 ? 1 : 0;
+    for (int dk = -reach_z; dk <= reach_z; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          if (!include_self && di == 0 && dj == 0 && dk == 0) continue;
+          const PetscInt a = i + di, b = j + dj, e = k + dk;
+          if (a < box_.start[0] || b < box_.start[1] || e < box_.start[2] ||
+              a >= box_.start[0] + box_.size[0] || b >= box_.start[1] + box_.size[1] ||
+              e >= box_.start[2] + box_.size[2])
+            continue;
+          const double region = PetscRealPart(copy_.values()[box_.index(a, b, e)]);
+          if (region >= 0) f(region);
+        }
+  }
+
+  // Whether `region` holds a cell of c's neighbourhood, c included.
+  bool contains(size_t c, double region) const {
+    bool found = false;
+    visit(c, true, [&](double value) { found = found || value == region; });
+    return found;
+  }
+
+ private:
+  const Grid& grid_;
+  LocalCopy copy_;
+  ArrayBox box_;
+};
+
+// Votes of a neighbourhood: the region most cells hold, ties to the smaller region, so that
+// the result does not depend on the visiting order.
+class Votes {
+ public:
+  void add(double region) {
+    auto it = std::find_if(counts_.begin(), counts_.end(),
+                           [&](const auto& v) { return v.first == region; });
+    if (it == counts_.end())
+      counts_.emplace_back(region, 1);
+    else
+      ++it->second;
+  }
+  // The winner and its count; count 0 when nobody voted.
+  std::pair<double, int> winner() const {
+    double best = -1.0;
+    int most = 0;
+    for (const auto& [region, count] : counts_)
+      if (count > most || (count == most && region < best)) {
+        best = region;
+        most = count;
+      }
+    return {best, most};
+  }
+
+ private:
+  std::vector<std::pair<double, int>> counts_;
+};
+
 // A band cell that no region claims (every region that reaches it puts it outside, or
 // skipped it as lying beyond a particle curve's end) would keep a stale indicator; it takes
 // the indicator most of its claimed neighbours (3^dim stencil) agree on and counts as
 // decided, or stays undecided.
 void settle_unclaimed_cells(const Grid& grid, Vec chi, std::vector<unsigned char>& known,
                             const std::vector<unsigned char>& unclaimed) {
-  const DM dm = grid.cell_dm();
-  Vec claimed = nullptr, local = nullptr;
-  MLSLS_CALL(DMGetGlobalVector(dm, &claimed));
-  MLSLS_CALL(DMGetLocalVector(dm, &local));
+  Vec claimed = nullptr;
+  MLSLS_CALL(DMGetGlobalVector(grid.cell_dm(), &claimed));
   MLSLS_CALL(VecCopy(chi, claimed));
   PetscScalar* values = nullptr;
   MLSLS_CALL(VecGetArray(claimed, &values));
   for (size_t c = 0; c < known.size(); ++c)
     if (!known[c]) values[c] = -1.0;
   MLSLS_CALL(VecRestoreArray(claimed, &values));
-  MLSLS_CALL(VecSet(local, -1.0));
-  MLSLS_CALL(DMGlobalToLocal(dm, claimed, INSERT_VALUES, local));
-  PetscInt gs[3] = {0, 0, 0}, gm[3] = {1, 1, 1};
-  MLSLS_CALL(DMDAGetGhostCorners(dm, &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]));
-  if (grid.dim() == 2) {
-    gs[2] = 0;
-    gm[2] = 1;
-  }
-  const PetscScalar* neighbourhood = nullptr;
-  PetscScalar* chi_array = nullptr;
-  MLSLS_CALL(VecGetArrayRead(local, &neighbourhood));
-  MLSLS_CALL(VecGetArray(chi, &chi_array));
-  const CellRange& owned = grid.owned();
-  const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];
-  const int reach_z = grid.dim() == 3 ? 1 : 0;
-  std::vector<std::pair<double, int>> votes;
-  std::vector<unsigned char> settled(unclaimed.size(), 0);
-  for (size_t c = 0; c < unclaimed.size(); ++c) {
-    if (!unclaimed[c]) continue;
-    const PetscInt i = owned.begin[0] + static_cast<PetscInt>(c) % nx,
-                   j = owned.begin[1] + (static_cast<PetscInt>(c) / nx) % ny,
-                   k = owned.begin[2] + static_cast<PetscInt>(c) / (nx * ny);
-    votes.clear();
-    for (int dk = -reach_z; dk <= reach_z; ++dk)
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) {
-          const PetscInt a = i + di - gs[0], b = j + dj - gs[1], e = k + dk - gs[2];
-          if (a < 0 || b < 0 || e < 0 || a >= gm[0] || b >= gm[1] || e >= gm[2]) continue;
-          const double region = PetscRealPart(neighbourhood[(e * gm[1] + b) * gm[0] + a]);
-          if (region < 0) continue;
-          auto it = std::find_if(votes.begin(), votes.end(),
-                                 [&](const auto& v) { return v.first == region; });
-          if (it == votes.end())
-            votes.emplace_back(region, 1);
-          else
-            ++it->second;
-        }
-    // Most votes; ties to the smaller region, so the result does not depend on the order.
-    double best = -1.0;
-    int most = 0;
-    for (const auto& [region, count] : votes)
-      if (count > most || (count == most && region < best)) {
-        best = region;
-        most = count;
-      }
-    if (most > 0) {
-      chi_array[c] = best;
-      settled[c] = 1;
+  std::vector<std::pair<size_t, double>> settled;
+  {
+    const Neighbourhood neighbourhood(grid, claimed);
+    for (size_t c = 0; c < unclaimed.size(); ++c) {
+      if (!unclaimed[c]) continue;
+      Votes votes;
+      neighbourhood.visit(c, true, [&](double region) { votes.add(region); });
+      const auto [best, most] = votes.winner();
+      if (most > 0) settled.emplace_back(c, best);
     }
   }
-  for (size_t c = 0; c < settled.size(); ++c)
-    if (settled[c]) known[c] = 1;
+  MLSLS_CALL(DMRestoreGlobalVector(grid.cell_dm(), &claimed));
+  PetscScalar* chi_array = nullptr;
+  MLSLS_CALL(VecGetArray(chi, &chi_array));
+  for (const auto& [c, region] : settled) {
+    chi_array[c] = region;
+    known[c] = 1;
+  }
   MLSLS_CALL(VecRestoreArray(chi, &chi_array));
-  MLSLS_CALL(VecRestoreArrayRead(local, &neighbourhood));
-  MLSLS_CALL(DMRestoreLocalVector(dm, &local));
-  MLSLS_CALL(DMRestoreGlobalVector(dm, &claimed));
 }
 
 // Outside the band chi_G keeps its value: a region's interior moves with its band. Where a
@@ -199,64 +235,29 @@ void settle_unclaimed_cells(const Grid& grid, Vec chi, std::vector<unsigned char
 // 3^dim - 1 neighbours agree with takes their majority: stale patches shrink by a cell a side
 // each step, and a true interior, where all agree, is never touched.
 void erode_stale_interior(const Grid& grid, Vec chi, const std::vector<unsigned char>& outside) {
-  const DM dm = grid.cell_dm();
-  Vec local = nullptr;
-  MLSLS_CALL(DMGetLocalVector(dm, &local));
-  MLSLS_CALL(VecSet(local, -1.0));
-  MLSLS_CALL(DMGlobalToLocal(dm, chi, INSERT_VALUES, local));
-  PetscInt gs[3] = {0, 0, 0}, gm[3] = {1, 1, 1};
-  MLSLS_CALL(DMDAGetGhostCorners(dm, &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]));
-  if (grid.dim() == 2) {
-    gs[2] = 0;
-    gm[2] = 1;
+  std::vector<std::pair<size_t, double>> eroded;
+  {
+    const Neighbourhood neighbourhood(grid, chi);
+    const PetscScalar* chi_array = nullptr;
+    MLSLS_CALL(VecGetArrayRead(chi, &chi_array));
+    for (size_t c = 0; c < outside.size(); ++c) {
+      if (!outside[c]) continue;
+      const double own = PetscRealPart(chi_array[c]);
+      Votes votes;
+      int total = 0, agreeing = 0;
+      neighbourhood.visit(c, false, [&](double region) {
+        ++total;
+        agreeing += region == own;
+        votes.add(region);
+      });
+      if (2 * agreeing < total) eroded.emplace_back(c, votes.winner().first);
+    }
+    MLSLS_CALL(VecRestoreArrayRead(chi, &chi_array));
   }
-  const PetscScalar* neighbourhood = nullptr;
   PetscScalar* chi_array = nullptr;
-  MLSLS_CALL(VecGetArrayRead(local, &neighbourhood));
   MLSLS_CALL(VecGetArray(chi, &chi_array));
-  const CellRange& owned = grid.owned();
-  const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];
-  const int reach_z = grid.dim() == 3 ? 1 : 0;
-  std::vector<std::pair<double, int>> votes;
-  for (size_t c = 0; c < outside.size(); ++c) {
-    if (!outside[c]) continue;
-    const PetscInt i = owned.begin[0] + static_cast<PetscInt>(c) % nx,
-                   j = owned.begin[1] + (static_cast<PetscInt>(c) / nx) % ny,
-                   k = owned.begin[2] + static_cast<PetscInt>(c) / (nx * ny);
-    const double own =
-        PetscRealPart(neighbourhood[((k - gs[2]) * gm[1] + (j - gs[1])) * gm[0] + (i - gs[0])]);
-    votes.clear();
-    int total = 0, agreeing = 0;
-    for (int dk = -reach_z; dk <= reach_z; ++dk)
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) {
-          if (di == 0 && dj == 0 && dk == 0) continue;
-          const PetscInt a = i + di - gs[0], b = j + dj - gs[1], e = k + dk - gs[2];
-          if (a < 0 || b < 0 || e < 0 || a >= gm[0] || b >= gm[1] || e >= gm[2]) continue;
-          const double region = PetscRealPart(neighbourhood[(e * gm[1] + b) * gm[0] + a]);
-          if (region < 0) continue;  // beyond a wall
-          ++total;
-          agreeing += region == own;
-          auto it = std::find_if(votes.begin(), votes.end(),
-                                 [&](const auto& v) { return v.first == region; });
-          if (it == votes.end())
-            votes.emplace_back(region, 1);
-          else
-            ++it->second;
-        }
-    if (2 * agreeing >= total) continue;
-    double best = own;
-    int most = 0;
-    for (const auto& [region, count] : votes)
-      if (count > most || (count == most && region < best)) {
-        best = region;
-        most = count;
-      }
-    chi_array[c] = best;
-  }
+  for (const auto& [c, region] : eroded) chi_array[c] = region;
   MLSLS_CALL(VecRestoreArray(chi, &chi_array));
-  MLSLS_CALL(VecRestoreArrayRead(local, &neighbourhood));
-  MLSLS_CALL(DMRestoreLocalVector(dm, &local));
 }
 
 }  // namespace
@@ -281,34 +282,7 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
   // The indicator before this step, with ghosts: interfaces move less than a cell per step
   // (CFL), so a cell may only join a region that one of its neighbours belonged to. This
   // keeps a wrong fit at an under-resolved tip from planting an island of that region.
-  Vec previous_chi = nullptr;
-  MLSLS_CALL(DMGetLocalVector(grid.cell_dm(), &previous_chi));
-  MLSLS_CALL(VecSet(previous_chi, -1.0));
-  MLSLS_CALL(DMGlobalToLocalBegin(grid.cell_dm(), chi, INSERT_VALUES, previous_chi));
-  MLSLS_CALL(DMGlobalToLocalEnd(grid.cell_dm(), chi, INSERT_VALUES, previous_chi));
-  const PetscScalar* old_chi = nullptr;
-  MLSLS_CALL(VecGetArrayRead(previous_chi, &old_chi));
-  PetscInt gs[3] = {0, 0, 0}, gm[3] = {1, 1, 1};
-  MLSLS_CALL(DMDAGetGhostCorners(grid.cell_dm(), &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]));
-  if (grid.dim() == 2) {
-    gs[2] = 0;
-    gm[2] = 1;
-  }
-  const CellRange& owned = grid.owned();
-  auto neighbour_was = [&](PetscInt c, double region) {
-    const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];
-    const PetscInt i = owned.begin[0] + c % nx, j = owned.begin[1] + (c / nx) % ny,
-                   k = owned.begin[2] + c / (nx * ny);
-    const int reach_z = grid.dim() == 3 ? 1 : 0;
-    for (int dk = -reach_z; dk <= reach_z; ++dk)
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) {
-          const PetscInt a = i + di - gs[0], b = j + dj - gs[1], e = k + dk - gs[2];
-          if (a < 0 || b < 0 || e < 0 || a >= gm[0] || b >= gm[1] || e >= gm[2]) continue;
-          if (PetscRealPart(old_chi[(e * gm[1] + b) * gm[0] + a]) == region) return true;
-        }
-    return false;
-  };
+  const Neighbourhood previous(grid, chi);
 
   // Correction, phi_G and chi_G per cell.
   PetscScalar* chi_array = nullptr;
@@ -346,7 +320,7 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
       // value just missed the band instead: not a vacuum.
       ++stats.vacuum_cells;
     }
-    if (cell[1] <= 0.0 && (cell[0] == chi_array[c] || neighbour_was(c, cell[0]))) {
+    if (cell[1] <= 0.0 && (cell[0] == chi_array[c] || previous.contains(c, cell[0]))) {
       chi_array[c] = cell[0];
       chi_known[c] = 1;
     } else {
@@ -357,8 +331,6 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
   MLSLS_CALL(VecRestoreArray(phi, &phi_array));
   MLSLS_CALL(VecRestoreArray(chi, &chi_array));
   MLSLS_CALL(VecRestoreArray(level_sets.correction(), &correction));
-  MLSLS_CALL(VecRestoreArrayRead(previous_chi, &old_chi));
-  MLSLS_CALL(DMRestoreLocalVector(grid.cell_dm(), &previous_chi));
   MLSLS_CALL(VecRestoreArray(level_sets.global(), &slots));
   level_sets.update_ghosts();
   settle_unclaimed_cells(grid, chi, chi_known, unclaimed);

@@ -37,9 +37,10 @@ inline ArrayBox ghosted_box(DM dm, int dim) {
 // A ghosted local copy of a global vector of `dm`, restored on destruction.
 class LocalCopy {
  public:
-  LocalCopy(DM dm, Vec global) : dm_(dm) {
+  // Ghosts the global vector does not cover (beyond DM_BOUNDARY_GHOSTED walls) read `fill`.
+  LocalCopy(DM dm, Vec global, PetscScalar fill = 0.0) : dm_(dm) {
     MLSLS_CALL(DMGetLocalVector(dm_, &local_));
-    MLSLS_CALL(VecSet(local_, 0.0));
+    MLSLS_CALL(VecSet(local_, fill));
     MLSLS_CALL(DMGlobalToLocalBegin(dm_, global, INSERT_VALUES, local_));
     MLSLS_CALL(DMGlobalToLocalEnd(dm_, global, INSERT_VALUES, local_));
     MLSLS_CALL(VecGetArrayRead(local_, &values_));

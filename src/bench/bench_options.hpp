@@ -1,0 +1,67 @@
+// Shared by the mlsls-bench cases: strict parsing of option values ("1,2,4"; "0.5"), a PETSc
+// options database pushed for the length of one run, and output from rank 0 only.
+#pragma once
+
+#include <mpi.h>
+#include <petscsys.h>
+
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "mlsls/core/error.hpp"
+
+namespace mlsls::bench {
+
+// A comma-separated list of T, every item wholly a T; false when empty or malformed.
+template <typename T>
+bool parse_list(const std::string& text, std::vector<T>& values) {
+  values.clear();
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    std::stringstream field(item);
+    T value;
+    if (!(field >> value) || !field.eof()) return false;
+    values.push_back(value);
+  }
+  return !values.empty();
+}
+
+template <typename T>
+bool parse_value(const std::string& text, T& value) {
+  std::stringstream field(text);
+  return static_cast<bool>(field >> value) && field.eof();
+}
+
+// PETSc options for the length of one case, as `mlsls` reads them.
+class ScopedOptions {
+ public:
+  explicit ScopedOptions(const std::string& options) {
+    MLSLS_CALL(PetscOptionsCreate(&options_));
+    MLSLS_CALL(PetscOptionsInsertString(options_, options.c_str()));
+    MLSLS_CALL(PetscOptionsPush(options_));
+  }
+  ~ScopedOptions() {
+    PetscOptionsPop();
+    PetscOptionsDestroy(&options_);
+  }
+  ScopedOptions(const ScopedOptions&) = delete;
+  ScopedOptions& operator=(const ScopedOptions&) = delete;
+
+ private:
+  PetscOptions options_ = nullptr;
+};
+
+// Writes `text` on rank 0 of PETSC_COMM_WORLD and flushes it.
+inline void emit(std::FILE* out, const std::string& text) {
+  int rank = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  if (rank == 0) {
+    std::fputs(text.c_str(), out);
+    std::fflush(out);
+  }
+}
+
+}  // namespace mlsls::bench
