@@ -47,7 +47,7 @@ std::string solver_options(const std::string& solver, long cells, double rtol) {
   const std::string levels = std::to_string(mg_levels(cells));
   // A closed box: the Galerkin coarse operator is singular, so the coarse LU gets a shift.
   const std::string mg = "-pressure_pc_type mg -pressure_pc_mg_galerkin both ";
-  if (solver == "boomeramg") return options;  // the code's defaults
+  if (solver == "boomeramg") return options + "-pressure_pc_type hypre -pressure_pc_hypre_type boomeramg";
   if (solver == "gamg") return options + "-pressure_pc_type gamg";
   if (solver == "mg")
     return options + mg + "-pressure_pc_mg_levels " + levels +

@@ -13,8 +13,9 @@ namespace mlsls::bench {
 struct PressureBenchOptions {
   long dim = 3;
   std::vector<long> grid_cells = {64, 128};  // cells per direction
-  // boomeramg (the default: CG + BoomerAMG), gamg, mg (PCMG on the DMDA levels, Galerkin),
-  // mg_hypre (PCMG with BoomerAMG on its coarsest level)
+  // boomeramg (CG + BoomerAMG), gamg, mg (PCMG on the DMDA levels, Galerkin),
+  // mg_hypre (PCMG with BoomerAMG on its coarsest level). The default is mg_hypre in 3D and
+  // boomeramg in 2D.
   std::vector<std::string> solvers = {"boomeramg", "gamg", "mg", "mg_hypre"};
   long bubbles = 8;             // gas bubbles of radius 0.08-0.14 of the unit box
   double density_ratio = 1000;  // liquid / gas

@@ -26,6 +26,30 @@ double elapsed_since(PetscLogDouble start) {
   return now - start;
 }
 
+// PCMG levels (3D): halve the grid while every axis and every rank's share of it stays even and
+// the coarsest level keeps at least 32 cells along its shortest axis, where BoomerAMG takes
+// over (fewer levels with a stronger coarse solve beat a deep hierarchy in the bench).
+// An odd grid gets one level: BoomerAMG alone.
+PetscInt multigrid_levels(DM dm) {
+  PetscInt dim = 0, cells[3] = {1, 1, 1}, ranks[3] = {1, 1, 1};
+  MLSLS_CALL(DMDAGetInfo(dm, &dim, &cells[0], &cells[1], &cells[2], &ranks[0], &ranks[1],
+                         &ranks[2], nullptr, nullptr, nullptr, nullptr, nullptr, nullptr));
+  const PetscInt* ranges[3] = {nullptr, nullptr, nullptr};
+  MLSLS_CALL(DMDAGetOwnershipRanges(dm, &ranges[0], &ranges[1], &ranges[2]));
+  constexpr PetscInt kCoarsestCells = 32;
+  PetscInt levels = 1, factor = 2;
+  for (;; factor *= 2) {
+    bool halves = true;
+    for (PetscInt d = 0; d < dim; ++d) {
+      halves &= cells[d] % factor == 0 && cells[d] / factor >= kCoarsestCells;
+      for (PetscInt r = 0; r < ranks[d]; ++r) halves &= ranges[d][r] % factor == 0;
+    }
+    if (!halves) break;
+    ++levels;
+  }
+  return levels;
+}
+
 }  // namespace
 
 void compute_face_density(const Grid& grid, Vec phi, Vec chi,
@@ -121,6 +145,23 @@ PressureProjection::PressureProjection(const Grid& grid,
   MLSLS_CALL(KSPSetType(ksp_, KSPCG));
   PC pc = nullptr;
   MLSLS_CALL(KSPGetPC(ksp_, &pc));
+  // 3D: geometric multigrid on the DMDA levels (Galerkin coarse operators, Chebyshev/Jacobi
+  // smoothing) with BoomerAMG on the coarsest level, the fastest choice at 64^3 and 128^3,
+  // density ratio 1000, on 2 ranks here and on 16 (set-up 0.31 s against 4.2 s for BoomerAMG
+  // at 128^3, same solve time). 2D: BoomerAMG alone, 5 to 9 times faster than PCMG from 128^2
+  // to 1024^2, where the Q0 transfers let PCMG's iterations grow from 25 to 70.
+  // (mlsls-bench pressure; the table is in README.md.) Each stays one option away:
+  // -pressure_pc_type hypre|mg|gamg.
+  const PetscInt levels = dim == 3 ? multigrid_levels(pressure_dm_) : 1;
+  if (levels > 1) {
+    MLSLS_CALL(PCSetType(pc, PCMG));
+    MLSLS_CALL(PCMGSetLevels(pc, levels, nullptr));
+    MLSLS_CALL(PCMGSetGalerkin(pc, PC_MG_GALERKIN_BOTH));
+    KSP coarse = nullptr;
+    MLSLS_CALL(PCMGGetCoarseSolve(pc, &coarse));
+    MLSLS_CALL(KSPSetType(coarse, KSPPREONLY));
+    MLSLS_CALL(KSPGetPC(coarse, &pc));  // from here on pc is the coarse solver's
+  }
 #if defined(PETSC_HAVE_HYPRE)
   MLSLS_CALL(PCSetType(pc, PCHYPRE));
   MLSLS_CALL(PCHYPRESetType(pc, "boomeramg"));
