@@ -20,7 +20,17 @@ void Simulation::solve_flow() {
   const Parameters& p = parameters_;
   double start = MPI_Wtime();
   MLSLS_CALL(PetscLogStagePush(stage_advect_velocity_));
-  advect_velocity(*grid_, AdvectionParameters{}, dt_, face_velocity_);
+  // Reverting to semi-Lagrangian where MacCormack leaves the stencil's bounds (Selle et al.
+  // 2008) is the default: with clamping, the inviscid mode-2 drop oscillation (D/h 12.8,
+  // density ratio 1) gains energy, its kinetic-energy peaks 30-60% higher after three
+  // periods; reverted they decay by about 15%, semi-Lagrangian alone by 40%.
+  static_assert(static_cast<int>(AdvectionLimiter::none) == 0 &&
+                    static_cast<int>(AdvectionLimiter::clamp) == 1 &&
+                    static_cast<int>(AdvectionLimiter::revert_to_semi_lagrangian) == 2,
+                "-velocity_limiter's indices follow AdvectionLimiter");
+  AdvectionParameters advection;
+  advection.limiter = static_cast<AdvectionLimiter>(p.velocity_limiter);
+  advect_velocity(*grid_, advection, dt_, face_velocity_);
   add_gravity(*grid_, p.gravity, dt_, face_velocity_);
   MLSLS_CALL(PetscLogStagePop());
   stage_seconds_.advect_velocity += MPI_Wtime() - start;

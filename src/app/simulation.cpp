@@ -44,6 +44,7 @@ Simulation::Simulation(MPI_Comm comm, const Parameters& parameters)
     create(grid_->face_dm(), "face_jump", &face_jump_);
     create(grid_->cell_dm(), "target_divergence", &target_divergence_);
     projection_ = std::make_unique<PressureProjection>(*grid_);
+    energy_csv_ = std::make_unique<EnergyCsv>(comm, parameters_.output_dir);
   }
   monitor_tracking_ = parameters_.tracking.monitor;
   if (parameters_.tracking.enabled) {
@@ -116,6 +117,7 @@ void Simulation::initialize() {
     }
   }
   region_csv_->open(restart, step_);
+  if (energy_csv_) energy_csv_->open(restart, step_);
   MLSLS_CALL(PetscLogStagePop());
   PetscPrintf(comm_, "mlsls: %dD grid %d x %d%s%s, h = %g m, %zu regions, output in %s\n",
               grid_->dim(), static_cast<int>(grid_->cells()[0]),

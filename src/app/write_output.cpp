@@ -74,6 +74,11 @@ void Simulation::write_output() {
       regions_[r].area = r < measures.size() ? measures[r] : 0.0;
   }
   region_csv_->append(step_, time_, regions_);
+  if (energy_csv_) {
+    std::vector<double> measures;
+    for (const Region& r : regions_.rows()) measures.push_back(r.area);
+    energy_csv_->append(step_, time_, energy_of(measures));
+  }
   if (particle_writer_) {
     ParticleArrays arrays;
     for (size_t p = 0; p < particles_.owned; ++p) {
@@ -89,6 +94,47 @@ void Simulation::write_output() {
   last_output_step_ = step_;
   MLSLS_CALL(PetscLogStagePop());
   stage_seconds_.write_output += MPI_Wtime() - start;
+}
+
+Energy Simulation::energy() const {
+  std::vector<double> measures(regions_.size(), 0.0);
+  if (level_sets_) {
+    std::vector<int> phases;
+    for (const Region& r : regions_.rows()) phases.push_back(static_cast<int>(r.phase));
+    measures = region_measures(
+        comm_, extract_region_surfaces(*grid_, level_sets_->dm(), level_sets_->local(), phases));
+  }
+  return energy_of(measures);
+}
+
+Energy Simulation::energy_of(const std::vector<double>& region_measures) const {
+  Energy energy;
+  // Surface: every gas region's boundary carries gamma; a liquid-gas interface is counted
+  // once (from its gas side), a gas-gas film twice (2 gamma), liquid-liquid never (eq. 2).
+  for (size_t r = 0; r < regions_.size() && r < region_measures.size(); ++r)
+    if (regions_[r].phase == Phase::gas)
+      energy.surface += parameters_.surface_tension * region_measures[r];
+  // Kinetic: sum over faces of rho_f u_f^2 h^dim / 2, rho_f as in the projection.
+  Vec face_density = nullptr;
+  MLSLS_CALL(VecDuplicate(face_velocity_, &face_density));
+  std::vector<double> density;
+  for (const Region& r : regions_.rows()) density.push_back(r.density);
+  compute_face_density(*grid_, phi_, chi_, density, face_density);
+  const PetscScalar* u = nullptr;
+  const PetscScalar* rho = nullptr;
+  PetscInt n = 0;
+  MLSLS_CALL(VecGetLocalSize(face_velocity_, &n));
+  MLSLS_CALL(VecGetArrayRead(face_velocity_, &u));
+  MLSLS_CALL(VecGetArrayRead(face_density, &rho));
+  double sum = 0.0;
+  for (PetscInt f = 0; f < n; ++f)
+    sum += PetscRealPart(rho[f]) * PetscRealPart(u[f]) * PetscRealPart(u[f]);
+  MLSLS_CALL(VecRestoreArrayRead(face_density, &rho));
+  MLSLS_CALL(VecRestoreArrayRead(face_velocity_, &u));
+  MLSLS_CALL(VecDestroy(&face_density));
+  MPI_Allreduce(MPI_IN_PLACE, &sum, 1, MPI_DOUBLE, MPI_SUM, comm_);
+  energy.kinetic = 0.5 * sum * grid_->cell_volume();
+  return energy;
 }
 
 void Simulation::write_checkpoint_now() {

@@ -80,6 +80,7 @@ const char* const kNumericOptions[] = {"-dim",
                                        "-scene_spheres",
                                        "-scene_sphere_velocities",
                                        "-scene_sphere_cuts",
+                                       "-scene_sphere_mode",
                                        "-scene_bubbles",
                                        "-scene_seed",
                                        "-scene_radius_min",
@@ -200,6 +201,14 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
                                nullptr, flow, &flow, nullptr));
     p.flow = flow == PETSC_TRUE;
   }
+  {
+    static const char* const kLimiterNames[] = {"none", "clamp", "revert"};
+    PetscCall(PetscOptionsEList("-velocity_limiter",
+                                "MacCormack limiter of the velocity advection: none, clamp to the "
+                                "stencil's bounds, or revert to semi-Lagrangian there",
+                                nullptr, kLimiterNames, 3, kLimiterNames[p.velocity_limiter],
+                                &p.velocity_limiter, nullptr));
+  }
   PetscCall(PetscOptionsReal(
       "-vortex_period",
       "Period T of the prescribed velocity: single vortex and Enright fields, one turn of "
@@ -228,6 +237,10 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
                        s.sphere_phase));
   PetscCall(read_real_list(PetscOptionsObject, "-scene_sphere_velocities",
                            "Initial sphere velocities vx,vy[,vz],... (m/s)", s.sphere_velocities));
+  PetscCall(read_real_list(PetscOptionsObject, "-scene_sphere_mode",
+                           "Shape mode n,epsilon of every sphere of -scene_spheres: r = R (1 + "
+                           "epsilon cos n theta) in 2D, R (1 + epsilon P_n(cos theta)) in 3D",
+                           s.sphere_mode));
   PetscCall(read_real_list(PetscOptionsObject, "-scene_sphere_cuts",
                            "Boxes lo_x,lo_y[,lo_z],hi_x,hi_y[,hi_z],... cut out of every sphere of "
                            "-scene_spheres they meet, e.g. Zalesak's slot (m)",
@@ -374,6 +387,14 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
               " values per box (lo_x,lo_y" + (p.dim == 3 ? ",lo_z" : "") + ",hi_x,hi_y" +
               (p.dim == 3 ? ",hi_z" : "") + "), got " + std::to_string(s.sphere_cuts.size()) +
               " (" + describe(s.sphere_cuts) + ")");
+  require(s.sphere_mode.empty() ||
+              (s.sphere_mode.size() == 2 && s.sphere_mode[0] >= 1 &&
+               s.sphere_mode[0] == std::floor(s.sphere_mode[0]) && std::fabs(s.sphere_mode[1]) < 1),
+          "-scene_sphere_mode: need n,epsilon with a whole n >= 1 and |epsilon| < 1, got " +
+              describe(s.sphere_mode));
+  require(s.sphere_mode.empty() || !s.spheres.empty(),
+          "-scene_sphere_mode: the mode applies to the spheres of -scene_spheres, and none is "
+          "given");
   require(s.sphere_cuts.empty() || !s.spheres.empty(),
           "-scene_sphere_cuts: cuts apply to the spheres of -scene_spheres, and none is given");
   require(s.bubbles >= 0, "-scene_bubbles: must be >= 0");

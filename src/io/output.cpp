@@ -321,19 +321,14 @@ void ParticleWriter::write_xdmf() const {
   write_text_file(dir_ + "/particles.xmf", x.str());
 }
 
-// --- Regions ---------------------------------------------------------------------------------
+// --- Step tables: regions.csv, energy.csv -------------------------------------------------
 
-namespace {
-const char* kRegionHeader =
-    "step,time,id,phase,volume,target_volume,centroid_x,centroid_y,centroid_z,velocity_x,"
-    "velocity_y,velocity_z,area\n";
-}
-
-void RegionCsv::open(bool restart, PetscInt last_step) {
+void StepCsv::open(bool restart, PetscInt last_step) {
   if (rank_of(comm_) != 0) return;
-  std::string kept = kRegionHeader;
+  std::string kept = header_;
   if (restart) {
     // Keep whole rows of steps up to the checkpoint; drop later or torn rows.
+    const size_t columns = static_cast<size_t>(std::count(header_.begin(), header_.end(), ',')) + 1;
     std::ifstream in(path_);
     std::string line;
     std::getline(in, line);
@@ -341,15 +336,27 @@ void RegionCsv::open(bool restart, PetscInt last_step) {
       char* end = nullptr;
       const long step = std::strtol(line.c_str(), &end, 10);
       const size_t fields = static_cast<size_t>(std::count(line.begin(), line.end(), ',')) + 1;
-      if (end != line.c_str() && *end == ',' && step <= last_step && fields == 13)
+      if (end != line.c_str() && *end == ',' && step <= last_step && fields == columns)
         kept += line + "\n";
     }
   }
   write_text_file(path_, kept);
 }
 
-void RegionCsv::append(PetscInt step, double time, const RegionTable& regions) {
+void StepCsv::append_rows(const std::string& text) {
   if (rank_of(comm_) != 0) return;
+  std::FILE* file = std::fopen(path_.c_str(), "a");
+  if (!file) throw RunError("cannot append to '" + path_ + "': " + std::strerror(errno));
+  const bool ok = std::fwrite(text.data(), 1, text.size(), file) == text.size();
+  if (std::fclose(file) != 0 || !ok) throw RunError("cannot append to '" + path_ + "'");
+}
+
+RegionCsv::RegionCsv(MPI_Comm comm, const std::string& dir)
+    : table_(comm, dir + "/regions.csv",
+             "step,time,id,phase,volume,target_volume,centroid_x,centroid_y,centroid_z,"
+             "velocity_x,velocity_y,velocity_z,area\n") {}
+
+void RegionCsv::append(PetscInt step, double time, const RegionTable& regions) {
   std::ostringstream rows;
   rows.precision(12);
   for (const Region& r : regions.rows())
@@ -357,11 +364,18 @@ void RegionCsv::append(PetscInt step, double time, const RegionTable& regions) {
          << "," << r.target_volume << "," << r.centroid[0] << "," << r.centroid[1] << ","
          << r.centroid[2] << "," << r.velocity[0] << "," << r.velocity[1] << "," << r.velocity[2]
          << "," << r.area << "\n";
-  std::FILE* file = std::fopen(path_.c_str(), "a");
-  if (!file) throw RunError("cannot append to '" + path_ + "': " + std::strerror(errno));
-  const std::string text = rows.str();
-  const bool ok = std::fwrite(text.data(), 1, text.size(), file) == text.size();
-  if (std::fclose(file) != 0 || !ok) throw RunError("cannot append to '" + path_ + "'");
+  table_.append_rows(rows.str());
+}
+
+EnergyCsv::EnergyCsv(MPI_Comm comm, const std::string& dir)
+    : table_(comm, dir + "/energy.csv", "step,time,kinetic,surface,total\n") {}
+
+void EnergyCsv::append(PetscInt step, double time, const Energy& energy) {
+  std::ostringstream row;
+  row.precision(12);
+  row << step << "," << time << "," << energy.kinetic << "," << energy.surface << ","
+      << energy.total() << "\n";
+  table_.append_rows(row.str());
 }
 
 }  // namespace mlsls

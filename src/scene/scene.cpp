@@ -65,8 +65,8 @@ void check_inside_domain(const Primitive& s, const Parameters& p) {
   for (int d = 0; d < dim; ++d) {
     bool outside = false;
     if (s.kind == Primitive::Kind::sphere)
-      outside = s.centre[d] - s.radius < p.lower[d] - tolerance ||
-                s.centre[d] + s.radius > p.upper[d] + tolerance;
+      outside = s.centre[d] - s.outer_radius() < p.lower[d] - tolerance ||
+                s.centre[d] + s.outer_radius() > p.upper[d] + tolerance;
     if (s.kind == Primitive::Kind::box)
       outside = s.lower[d] < p.lower[d] - tolerance || s.upper[d] > p.upper[d] + tolerance ||
                 s.upper[d] <= s.lower[d];
@@ -169,6 +169,10 @@ Scene make_scene(const Parameters& p) {
     if (!o.sphere_velocities.empty())
       for (int d = 0; d < dim; ++d) sphere.velocity[d] = o.sphere_velocities[dim * s + d];
     sphere.label = "sphere " + std::to_string(s + 1) + " of -scene_spheres";
+    if (!o.sphere_mode.empty()) {
+      sphere.mode = static_cast<int>(o.sphere_mode[0]);
+      sphere.mode_amplitude = o.sphere_mode[1];
+    }
     if (!(sphere.radius > 0))
       throw InputError("-scene_spheres: " + sphere.label + " has radius <= 0");
     listed_spheres.push_back(sphere);

@@ -71,7 +71,7 @@ double sharp_volume(const Grid& grid, Vec chi, const SlotView& slots, int region
 
 double boundary_measure(const Primitive& s, int dim) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  if (s.kind != Primitive::Kind::sphere) return nan;
+  if (s.kind != Primitive::Kind::sphere || s.mode_amplitude != 0.0) return nan;  // no formula
   if (s.cuts.empty()) return dim == 2 ? 2.0 * M_PI * s.radius : 4.0 * M_PI * s.radius * s.radius;
   if (dim != 2) return nan;
   // Strictly inside a cut box: that piece of the circle or of another box's edge is gone.

@@ -20,7 +20,7 @@ class SphereIndex {
               const std::array<double, 3>& lower, const std::array<double, 3>& upper)
       : spheres_(spheres), dim_(dim), lower_(lower) {
     double radius_max = 0.0;
-    for (const Primitive* s : spheres_) radius_max = std::max(radius_max, s->radius);
+    for (const Primitive* s : spheres_) radius_max = std::max(radius_max, s->outer_radius());
     radius_max_ = radius_max;
     // Buckets at least one diameter wide, about one sphere per bucket.
     double extent = 0.0, volume = 1.0;
@@ -68,7 +68,8 @@ class SphereIndex {
         double dist2 = 0.0;
         for (int d = 0; d < dim_; ++d)
           dist2 += (a.centre[d] - b.centre[d]) * (a.centre[d] - b.centre[d]);
-        if (dist2 < (a.radius + b.radius) * (a.radius + b.radius)) partner = t;
+        const double reach = a.outer_radius() + b.outer_radius();
+        if (dist2 < reach * reach) partner = t;
       });
       if (partner >= 0) return {static_cast<int>(s), partner};
     }

@@ -66,6 +66,9 @@ class Simulation {
   // True when some enabled stage changes the state (false until the tracker or the flow
   // solver is enabled, in which case run() writes the initial state only).
   bool evolves() const;
+  // Kinetic energy of the MAC velocity and surface energy of the current state (collective;
+  // extracts the region surfaces; the energy.csv columns of -flow runs).
+  Energy energy() const;
 
  private:
   // Stages (one file each in src/app/).
@@ -75,6 +78,8 @@ class Simulation {
   void write_checkpoint_now();               // write_output.cpp
   void update_derived_fields();              // write_output.cpp: density, cell velocity
   void check_finite(const char* stage) const;
+  // energy() with each region's boundary measure (length/area) given.
+  Energy energy_of(const std::vector<double>& region_measures) const;
 
   MPI_Comm comm_;
   Parameters parameters_;
@@ -82,6 +87,7 @@ class Simulation {
   RegionTable regions_;
   std::unique_ptr<FieldWriter> field_writer_;
   std::unique_ptr<RegionCsv> region_csv_;
+  std::unique_ptr<EnergyCsv> energy_csv_;  // with -flow
   std::unique_ptr<ParticleWriter> particle_writer_;
   std::unique_ptr<SurfaceWriter> surface_writer_;
   std::unique_ptr<ParticleExchange> exchange_;

@@ -29,6 +29,8 @@ struct SceneParameters {
   std::vector<double> spheres;         // centre..., radius per sphere (dim+1 values), m
   Phase sphere_phase = Phase::gas;
   std::vector<double> sphere_velocities;  // initial velocity per sphere (dim values), m/s
+  std::vector<double> sphere_mode;        // n,epsilon: r = R (1 + epsilon cos n theta) (2D) or
+                                          // R (1 + epsilon P_n(cos theta)) (3D); empty: none
   std::vector<double> sphere_cuts;        // boxes lo..., hi... (2*dim values each) cut out of
                                           // every sphere of `spheres` they meet, m
   std::string sphere_file;                // CSV: x,y[,z],r[,phase[,vx,vy[,vz]]]
@@ -65,6 +67,11 @@ struct Parameters {
   double surface_tension = 0.0728;                  // N/m, liquid-gas; a gas-gas film carries 2x
   PrescribedVelocity prescribed_velocity = PrescribedVelocity::none;
   bool flow = false;  // solve the multiphase flow (5.1); opt-in until its validation lands
+  // MacCormack limiter of the velocity advection, as AdvectionLimiter (advect_velocity.hpp):
+  // 0 none, 1 clamp, 2 revert to semi-Lagrangian where the corrected value leaves the
+  // stencil's bounds (the default: the only one that keeps an inviscid oscillating drop's
+  // energy from growing; see flow_step.cpp).
+  PetscInt velocity_limiter = 2;
   double vortex_period = 8.0;         // s; period T of the prescribed velocity (a turn)
   std::string output_dir = "output";  // output directory
   PetscInt output_every = 10;         // steps between field outputs; 0: first and last only

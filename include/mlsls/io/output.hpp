@@ -83,17 +83,50 @@ class ParticleWriter {
   std::vector<OutputRecord> history_;
 };
 
-// regions.csv: one row per region per output step, appended by rank 0.
-class RegionCsv {
+// A CSV table whose rows start with the step, appended by rank 0 at output steps.
+class StepCsv {
  public:
-  RegionCsv(MPI_Comm comm, std::string dir) : comm_(comm), path_(std::move(dir) + "/regions.csv") {}
-  // Starts a new table, or (restart) keeps the rows of steps <= last_step.
+  StepCsv(MPI_Comm comm, std::string path, std::string header)
+      : comm_(comm), path_(std::move(path)), header_(std::move(header)) {}
+  // Starts a new table, or (restart) keeps the whole rows of steps <= last_step.
   void open(bool restart, PetscInt last_step);
-  void append(PetscInt step, double time, const RegionTable& regions);
+  void append_rows(const std::string& rows);
 
  private:
   MPI_Comm comm_;
   std::string path_;
+  std::string header_;  // column names, comma-separated, with its newline
+};
+
+// regions.csv: one row per region per output step.
+class RegionCsv {
+ public:
+  RegionCsv(MPI_Comm comm, const std::string& dir);
+  void open(bool restart, PetscInt last_step) { table_.open(restart, last_step); }
+  void append(PetscInt step, double time, const RegionTable& regions);
+
+ private:
+  StepCsv table_;
+};
+
+// energy.csv (-flow): kinetic energy sum_f rho_f u_f^2 h^dim / 2 of the MAC velocity, surface
+// energy gamma * (area of every gas region's boundary: once for a liquid-gas interface,
+// twice, 2 gamma, for a gas-gas film), and their sum; J (2D: J/m). Inviscid flow keeps the
+// sum constant, so its drift is the scheme's numerical damping or gain.
+struct Energy {
+  double kinetic = 0.0;
+  double surface = 0.0;
+  double total() const { return kinetic + surface; }
+};
+
+class EnergyCsv {
+ public:
+  EnergyCsv(MPI_Comm comm, const std::string& dir);
+  void open(bool restart, PetscInt last_step) { table_.open(restart, last_step); }
+  void append(PetscInt step, double time, const Energy& energy);
+
+ private:
+  StepCsv table_;
 };
 
 }  // namespace mlsls

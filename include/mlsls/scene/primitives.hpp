@@ -38,6 +38,8 @@ struct Primitive {
   std::array<double, 3> centre = {0, 0, 0};    // sphere
   double radius = 0.0;                         // sphere
   std::vector<CutBox> cuts;                    // sphere: boxes removed from it
+  int mode = 0;                                // sphere: shape mode n of -scene_sphere_mode
+  double mode_amplitude = 0.0;                 // sphere: its relative amplitude epsilon
   std::array<double, 3> lower = {0, 0, 0};     // box
   std::array<double, 3> upper = {0, 0, 0};     // box
   int axis = 1;                                // half space: the region x[axis] < height
@@ -45,8 +47,16 @@ struct Primitive {
   std::array<double, 3> velocity = {0, 0, 0};  // initial velocity of the region, m/s
   std::string label;                           // for messages: "sphere 3 (line 7 of f.csv)"
 
+  // Largest distance of the sphere's surface from its centre.
+  double outer_radius() const { return radius * (1.0 + std::fabs(mode_amplitude)); }
+
   // Signed distance from x: negative inside, exact for spheres and half spaces, exact
   // outside and inside for boxes. `dim` 2 ignores the third coordinate.
+  //
+  // A sphere with a shape mode n (-scene_sphere_mode) has the surface
+  //   r(theta) = R (1 + epsilon cos(n theta))   (2D, theta from the x axis)
+  //   r(theta) = R (1 + epsilon P_n(cos theta)) (3D, theta from the z axis, P_n Legendre),
+  // and d = |x - c| - r(theta): its zero set is exact, its gradient within O(n epsilon) of 1.
   //
   // A sphere S with cuts B_1..B_m is S minus their union: d = max(d_S, -d_B1, ..., -d_Bm).
   // Inside it this is exact: -d is the least of the distances to S's outside and to each
@@ -59,7 +69,7 @@ struct Primitive {
       case Kind::sphere: {
         double r2 = 0.0;
         for (int d = 0; d < dim; ++d) r2 += (x[d] - centre[d]) * (x[d] - centre[d]);
-        double distance = std::sqrt(r2) - radius;
+        double distance = std::sqrt(r2) - radius * (1.0 + mode_amplitude * mode_shape(x, dim));
         for (const CutBox& cut : cuts)
           distance = std::max(distance, -box_signed_distance(cut.lower, cut.upper, x, dim));
         return distance;
@@ -70,6 +80,24 @@ struct Primitive {
         return box_signed_distance(lower, upper, x, dim);
     }
     return 0.0;
+  }
+
+ private:
+  // cos(n theta) in 2D, P_n(cos theta) in 3D, at x seen from the centre (0 at the centre).
+  double mode_shape(const std::array<double, 3>& x, int dim) const {
+    if (mode == 0 || mode_amplitude == 0.0) return 0.0;
+    const double dx = x[0] - centre[0], dy = x[1] - centre[1];
+    if (dim == 2) return dx == 0.0 && dy == 0.0 ? 0.0 : std::cos(mode * std::atan2(dy, dx));
+    const double dz = x[2] - centre[2], rho = std::sqrt(dx * dx + dy * dy + dz * dz);
+    if (rho == 0.0) return 0.0;
+    const double c = dz / rho;
+    double p_prev = 1.0, p = c;  // Bonnet: (k+1) P_{k+1} = (2k+1) c P_k - k P_{k-1}
+    for (int k = 1; k < mode; ++k) {
+      const double next = ((2 * k + 1) * c * p - k * p_prev) / (k + 1);
+      p_prev = p;
+      p = next;
+    }
+    return p;
   }
 };
 
