@@ -51,3 +51,6 @@ add_subdirectory(cli)
 # ParaView opens what we write (skipped where pvpython is not installed).
 add_subdirectory(paraview)
 mlsls_add_mpi_test(test_static_drop SOURCES validation/test_static_drop.cpp)
+# The inviscid mode-2 drop runs inputs/validation/oscillating_drop_2d.opts from the source tree.
+mlsls_add_mpi_test(test_oscillating_drop SOURCES validation/test_oscillating_drop.cpp)
+target_compile_definitions(test_oscillating_drop PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

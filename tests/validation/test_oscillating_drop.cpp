@@ -1,0 +1,107 @@
+// The mode-2 oscillation of an inviscid 2D drop (VALIDATION.md "Flow"), from
+// inputs/validation/oscillating_drop_2d.opts: r = R (1 + 0.05 cos 2 theta), R 0.1, gamma 1,
+// D/h 12.8, here at density ratio 1 (rho 1 inside and out) for three periods.
+//
+// Asserted: inviscid flow cannot gain energy. The total E = kinetic + gamma * length
+// (energy.csv) may only fall, through the scheme's damping; it may rise by no more than a
+// quarter of the oscillation's energy E_osc (the surface energy above that of the circle of
+// equal area), a little over twice the step-to-step noise of the marching-squares length
+// (the largest rise here, 0.09 E_osc, is such noise). MacCormack clamped
+// (-velocity_limiter clamp) gains 0.8 E_osc over these three periods and fails; the default
+// (revert) ends 0.3 E_osc lower.
+//
+// Printed, not asserted: the period against Lamb's omega^2 = (n^3 - n) gamma /
+// ((rho_in + rho_out) R^3), from the zero crossings of the drop's second moment
+// integral of x^2 - y^2. It is 10% low at this D/h (3% at D/h 25.6), against the 1% bar of
+// VALIDATION.md, which stays open (issue 5).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "mlsls/app/simulation.hpp"
+#include "support/test_support.hpp"
+
+namespace mlsls {
+namespace {
+
+// Integral of (x - c)^2 - (y - c)^2 over the drop (region 1): its mode-2 amplitude. Each
+// cell counts H(-s), s the signed distance to the drop (phi_G inside it, -phi_G outside), H
+// the smoothed Heaviside of half-width 1.5 h, as the region table's volumes do.
+double second_moment(const Simulation& simulation) {
+  const Grid& grid = simulation.grid();
+  const std::vector<double> chi = testing::gather_natural(grid.cell_dm(), simulation.chi());
+  const std::vector<double> phi = testing::gather_natural(grid.cell_dm(), simulation.phi());
+  const long n = grid.cells()[0];
+  const double h = grid.h(), eps = 1.5 * h;
+  double moment = 0.0;
+  for (long j = 0; j < n; ++j)
+    for (long i = 0; i < n; ++i) {
+      const long c = j * n + i;
+      const double s = std::lround(chi[c]) == 1 ? phi[c] : -phi[c];
+      const double x = -s;
+      const double heaviside =
+          x <= -eps ? 0.0
+                    : x >= eps ? 1.0 : 0.5 * (1.0 + x / eps + std::sin(M_PI * x / eps) / M_PI);
+      const double dx = (i + 0.5) * h - 0.5, dy = (j + 0.5) * h - 0.5;
+      moment += heaviside * (dx * dx - dy * dy) * h * h;
+    }
+  return moment;
+}
+
+TEST(OscillatingDrop, InviscidModeTwoGainsNoEnergy2D) {
+  const double radius = 0.1, gamma = 1.0, rho = 1.0, epsilon = 0.05;
+  const double omega = std::sqrt(6.0 * gamma / (2.0 * rho * radius * radius * radius));
+  const double period = 2.0 * M_PI / omega;
+  const Parameters p = testing::parameters_from(
+      "-options_file " MLSLS_SOURCE_DIR
+      "/inputs/validation/oscillating_drop_2d.opts -gas_density 1 -output_every 0 -end_time " +
+      std::to_string(3.0 * period) + " -output_dir " +
+      testing::scratch_directory("oscillating_drop"));
+  Simulation simulation(PETSC_COMM_WORLD, p);
+  simulation.initialize();
+  const Energy initial = simulation.energy();
+  // The oscillation's energy: r = R (1 + eps cos 2 theta) has length 2 pi R (1 + eps^2) and
+  // the area of a circle of radius R (1 + eps^2 / 4), so gamma 2 pi R (3/4) eps^2 to O(eps^4).
+  // (Marching squares measure the initial length 0.15% short, about this much again: only
+  // changes of E are compared.)
+  const double oscillation = gamma * 2.0 * M_PI * radius * 0.75 * epsilon * epsilon;
+  double largest_gain = -1e300;
+  std::vector<double> times, moments;
+  times.push_back(0.0);
+  moments.push_back(second_moment(simulation));
+  while (simulation.time() < p.end_time * (1.0 - 1e-12)) {
+    simulation.step();
+    largest_gain = std::max(largest_gain, simulation.energy().total() - initial.total());
+    times.push_back(simulation.time());
+    moments.push_back(second_moment(simulation));
+  }
+  const Energy final_energy = simulation.energy();
+  // Zero crossings of the moment about its mean, linearly interpolated.
+  double mean = 0.0;
+  for (double m : moments) mean += m / static_cast<double>(moments.size());
+  std::vector<double> crossings;
+  for (size_t i = 0; i + 1 < moments.size(); ++i) {
+    const double a = moments[i] - mean, b = moments[i + 1] - mean;
+    if (a * b < 0.0) crossings.push_back(times[i] + (times[i + 1] - times[i]) * a / (a - b));
+  }
+  const double measured_period =
+      crossings.size() >= 2
+          ? 2.0 * (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1)
+          : 0.0;
+  PetscPrintf(PETSC_COMM_WORLD,
+              "oscillating drop 2D, D/h 12.8, ratio 1, %d steps to t = %.4f s: oscillation energy "
+              "%.4e J/m, largest gain %+.4e (%+.3f E_osc), final change %+.4e (%+.3f E_osc); "
+              "%zu zero crossings, period %.5f s against Lamb's %.5f s (omega error %+.2f%%)\n",
+              static_cast<int>(simulation.step_index()), simulation.time(), oscillation,
+              largest_gain, largest_gain / oscillation, final_energy.total() - initial.total(),
+              (final_energy.total() - initial.total()) / oscillation, crossings.size(),
+              measured_period, period,
+              measured_period > 0 ? 100.0 * (period / measured_period - 1.0) : 0.0);
+  EXPECT_LT(largest_gain, 0.25 * oscillation);
+  EXPECT_GE(crossings.size(), 5u);  // it oscillates: about six crossings in three periods
+}
+
+}  // namespace
+}  // namespace mlsls
