@@ -33,6 +33,10 @@ int main(int argc, char** argv) {
     // Input errors are found identically on every rank: report once and end cleanly.
     PetscPrintf(PETSC_COMM_WORLD, "mlsls: error: %s\n", e.what());
     status = 2;
+  } catch (const mlsls::StepFailure& e) {
+    // A step failed on every rank alike, after its last good state was written.
+    PetscPrintf(PETSC_COMM_WORLD, "mlsls: error: %s\n", e.what());
+    status = 3;
   } catch (const std::exception& e) {
     // Possibly on some ranks only: report from this rank and abort the job.
     int rank = 0;

@@ -6,6 +6,7 @@
 //   s_i                              divergence control: a source per region (Kim 2007)
 //   u^{n+1} = u* - dt/rho_f (grad p - J)   with div u^{n+1} = 0   (flow/pressure_projection)
 // The interfaces then move with u^{n+1} (track_interfaces).
+#include <algorithm>
 #include <cmath>
 
 #include "mlsls/app/simulation.hpp"
@@ -39,17 +40,28 @@ void Simulation::solve_flow() {
   MLSLS_CALL(PetscLogStagePush(stage_projection_));
   MLSLS_CALL(VecSet(face_jump_, 0.0));
   if (level_sets_ && p.surface_tension > 0.0) {
-    // Curvature fits near rank borders need the neighbours' particles.
+    // The curvature fits take a kernel of -curvature_mls_radius (3 cells) instead of the
+    // tracking's 2. Fitted on moving particles at radius 2, the curvature is noisy enough
+    // that the inviscid mode-2 drop (D/h 12.8, ratio 1000) oscillates 9% slow and its energy
+    // grows; at 3 it is 1.8% slow and loses energy slowly (fitted damped cosines of its
+    // second moment; 2.5: -4.2%, 3.5: -2.8%). Fits near rank borders need the neighbours'
+    // particles within the wider of the two radii.
+    TrackingParameters curvature_fit = p.tracking;
+    curvature_fit.mls_radius = p.curvature_mls_radius;
     Particles with_halo = particles_;
-    exchange_->exchange_halo(with_halo, tracking_halo_width(*grid_, p.tracking));
-    surface_tension_jumps(*grid_, p.tracking, with_halo, regions_, chi_, phi_, p.surface_tension,
-                          face_jump_);
+    exchange_->exchange_halo(with_halo, std::max(tracking_halo_width(*grid_, p.tracking),
+                                                 tracking_halo_width(*grid_, curvature_fit)));
+    surface_tension_jumps(*grid_, curvature_fit, with_halo, regions_, chi_, phi_,
+                          p.surface_tension, face_jump_);
   }
   // Divergence control (Kim et al. 2007): each region's volume error x = (V - V0) / V0
   // drives a source div u = -(k_p x + k_i integral x dt) in its cells, a PI controller with
-  // Kim's gains k_p = 2.3 / (25 dt), k_i = (k_p / 8.4)^2.
+  // Kim's gains k_p = 2.3 / (25 dt), k_i = (k_p / 8.4)^2. Their dt is the stable step, not
+  // the last one cut to -end_time: a sliver step's 1/dt gain turned the volume error into a
+  // velocity spike (the oscillating drop's kinetic energy x14 in its last step of 2.4e-5 s).
   update_derived_fields();  // current region volumes
-  const double k_p = 2.3 / (25.0 * dt_), k_i = (k_p / 8.4) * (k_p / 8.4);
+  const double gain_dt = std::max(dt_, stable_dt_);
+  const double k_p = 2.3 / (25.0 * gain_dt), k_i = (k_p / 8.4) * (k_p / 8.4);
   std::vector<double> source(regions_.size(), 0.0);
   for (size_t r = 0; r < regions_.size(); ++r) {
     Region& region = regions_[r];
@@ -74,8 +86,12 @@ void Simulation::solve_flow() {
   for (const Region& r : regions_.rows()) density.push_back(r.density);
   compute_face_density(*grid_, phi_, chi_, density, face_density_);
   projection_->set_face_density(face_density_);
-  const PressureSolveStats stats =
-      projection_->project(dt_, face_velocity_, pressure_, face_jump_, target_divergence_);
+  PressureSolveStats stats;
+  try {
+    stats = projection_->project(dt_, face_velocity_, pressure_, face_jump_, target_divergence_);
+  } catch (const StepFailure& failure) {
+    throw StepFailure(std::string("stage projection: ") + failure.what());
+  }
   solver_iterations_ = stats.iterations;
   MLSLS_CALL(PetscLogStagePop());
   stage_seconds_.projection += MPI_Wtime() - start;

@@ -2,7 +2,10 @@
 // order; stages land here as they are built (DESIGN.md section 2).
 #include "mlsls/app/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <utility>
 #include <string>
 
 #include "mlsls/core/error.hpp"
@@ -57,7 +60,8 @@ Simulation::Simulation(MPI_Comm comm, const Parameters& parameters)
 Simulation::~Simulation() {
   projection_.reset();
   for (Vec* v : {&chi_, &phi_, &pressure_, &density_, &face_velocity_, &cell_velocity_,
-                 &face_density_, &face_jump_, &target_divergence_})
+                 &face_density_, &face_jump_, &target_divergence_, &good_.chi, &good_.phi,
+                 &good_.face_velocity, &good_.pressure, &good_.level_sets})
     VecDestroy(v);
 }
 
@@ -144,6 +148,9 @@ void Simulation::step() {
   // field at t^{n+1/2} (midpoint rule) when one is prescribed.
   const double start = MPI_Wtime();
   dt_ = compute_time_step();
+  if (!(stable_dt_ > 0.0) || !std::isfinite(stable_dt_))
+    throw StepFailure("stage time_step: dt = " + std::to_string(stable_dt_) + " s from " +
+                      time_step_limit_ + " (check the densities, -surface_tension and -gravity)");
   if (!(dt_ > 0.0))
     throw RunError("step " + std::to_string(step_ + 1) +
                    ": no time left to -end_time (t = " + std::to_string(time_) + " s)");
@@ -218,17 +225,81 @@ void Simulation::track_interfaces() {
 }
 
 void Simulation::check_finite(const char* stage) const {
+  const CellRange& cells = grid_->owned();
+  const PetscInt nx = cells.end[0] - cells.begin[0], ny = cells.end[1] - cells.begin[1];
   for (Vec v : {face_velocity_, phi_}) {
     PetscReal norm = 0.0;
     MLSLS_CALL(VecNorm(v, NORM_INFINITY, &norm));
-    if (!std::isfinite(norm)) {
-      const char* name = nullptr;
-      MLSLS_CALL(PetscObjectGetName(reinterpret_cast<PetscObject>(v), &name));
-      throw RunError("step " + std::to_string(step_ + 1) + ", stage " + stage + ": " + name +
-                     " is not finite; last good output at step " +
-                     std::to_string(last_output_step_));
+    if (std::isfinite(norm)) continue;
+    // The region where it first went bad: chi of the cell of this rank's first non-finite
+    // entry (a face counts to the cell above it), the smallest such region over the ranks.
+    const bool faces = v == face_velocity_;
+    const int per_point = faces ? grid_->dim() : 1;
+    PetscInt corner[3] = {0, 0, 0}, size[3] = {1, 1, 1};
+    MLSLS_CALL(DMDAGetCorners(faces ? grid_->face_dm() : grid_->cell_dm(), &corner[0],
+                              &corner[1], &corner[2], &size[0], &size[1], &size[2]));
+    const PetscScalar* values = nullptr;
+    const PetscScalar* chi = nullptr;
+    PetscInt n = 0;
+    MLSLS_CALL(VecGetLocalSize(v, &n));
+    MLSLS_CALL(VecGetArrayRead(v, &values));
+    MLSLS_CALL(VecGetArrayRead(chi_, &chi));
+    long region = std::numeric_limits<long>::max();
+    for (PetscInt e = 0; e < n; ++e) {
+      if (std::isfinite(PetscRealPart(values[e]))) continue;
+      const PetscInt point = e / per_point;
+      PetscInt c[3] = {point % size[0], (point / size[0]) % size[1], point / (size[0] * size[1])};
+      for (int d = 0; d < 3; ++d)
+        c[d] = std::clamp(c[d] + corner[d], cells.begin[d], cells.end[d] - 1) - cells.begin[d];
+      region = std::lround(PetscRealPart(chi[(c[2] * ny + c[1]) * nx + c[0]]));
+      break;
     }
+    MLSLS_CALL(VecRestoreArrayRead(chi_, &chi));
+    MLSLS_CALL(VecRestoreArrayRead(v, &values));
+    MPI_Allreduce(MPI_IN_PLACE, &region, 1, MPI_LONG, MPI_MIN, comm_);
+    const char* name = nullptr;
+    MLSLS_CALL(PetscObjectGetName(reinterpret_cast<PetscObject>(v), &name));
+    std::string where = "";
+    if (region >= 0 && region < static_cast<long>(regions_.size()))
+      where = " in region " + std::to_string(region) + " (" + regions_[region].origin + ")";
+    throw StepFailure("stage " + std::string(stage) + ": " + name + " is not finite" + where);
   }
+}
+
+void Simulation::save_good_state() {
+  const std::pair<Vec, Vec*> fields[] = {{chi_, &good_.chi},
+                                         {phi_, &good_.phi},
+                                         {face_velocity_, &good_.face_velocity},
+                                         {pressure_, &good_.pressure},
+                                         {level_sets_ ? level_sets_->global() : nullptr,
+                                          &good_.level_sets}};
+  for (const auto& [from, to] : fields) {
+    if (!from) continue;
+    if (!*to) MLSLS_CALL(VecDuplicate(from, to));
+    MLSLS_CALL(VecCopy(from, *to));
+  }
+  good_.particles = particles_;
+  good_.regions = regions_;
+  good_.time = time_;
+  good_.dt = dt_;
+  good_.step = step_;
+}
+
+void Simulation::restore_good_state() {
+  const std::pair<Vec, Vec> fields[] = {{good_.chi, chi_},
+                                        {good_.phi, phi_},
+                                        {good_.face_velocity, face_velocity_},
+                                        {good_.pressure, pressure_},
+                                        {good_.level_sets,
+                                         level_sets_ ? level_sets_->global() : nullptr}};
+  for (const auto& [from, to] : fields)
+    if (from && to) MLSLS_CALL(VecCopy(from, to));
+  if (level_sets_) level_sets_->update_ghosts();
+  particles_ = good_.particles;
+  regions_ = good_.regions;
+  time_ = good_.time;
+  dt_ = good_.dt;
+  step_ = good_.step;
 }
 
 void Simulation::run() {
@@ -246,7 +317,20 @@ void Simulation::run() {
   const double end_tolerance = 1e-12 * p.end_time;
   while (time_ < p.end_time - end_tolerance && step_ < p.max_steps) {
     const double step_start = MPI_Wtime();
-    step();
+    save_good_state();
+    try {
+      step();
+    } catch (const StepFailure& failure) {
+      // Every rank is here: write the last good step's fields and checkpoint, then stop.
+      const PetscInt failed_step = step_ + 1;
+      restore_good_state();
+      write_output();
+      write_checkpoint_now();
+      throw StepFailure("step " + std::to_string(failed_step) + ", " + failure.what() +
+                        "; wrote the last good state (step " + std::to_string(step_) +
+                        ", t = " + std::to_string(time_) + " s) to " + p.output_dir +
+                        " (fields and checkpoint; -restart continues from it)");
+    }
     const double wall = MPI_Wtime() - step_start;
     const double per_step = (MPI_Wtime() - start_wall) / static_cast<double>(step_ - first_step);
     const double steps_left = std::min<double>(static_cast<double>(p.max_steps - step_),

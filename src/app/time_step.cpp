@@ -29,8 +29,12 @@ double Simulation::compute_time_step() const {
     MLSLS_CALL(VecNorm(face_velocity_, NORM_INFINITY, &max_speed));
   }
   double dt = p.max_dt;
+  time_step_limit_ = "-max_dt";
+  auto limit = [&](double bound, const char* name) {
+    if (!(bound >= dt)) dt = bound, time_step_limit_ = name;  // NaN bounds win: reported
+  };
   const double h = grid_->h();
-  if (max_speed > 0.0) dt = std::min(dt, p.cfl * h / max_speed);
+  if (max_speed > 0.0) limit(p.cfl * h / max_speed, "the advection CFL limit");
   if (p.flow) {
     // Capillary waves (Brackbill et al.): dt <= sqrt((rho_1 + rho_2) h^3 / (4 pi k gamma)) for
     // each kind of interface the scene has: liquid-gas (k = 1), and gas-gas films (k = 2).
@@ -40,14 +44,19 @@ double Simulation::compute_time_step() const {
       auto capillary = [&](double density_sum, double k) {
         return std::sqrt(density_sum * h * h * h / (4.0 * M_PI * k * p.surface_tension));
       };
-      if (gas > 0 && liquid > 0) dt = std::min(dt, capillary(p.liquid_density + p.gas_density, 1));
-      if (gas > 1) dt = std::min(dt, capillary(2.0 * p.gas_density, 2));
+      if (gas > 0 && liquid > 0)
+        limit(capillary(p.liquid_density + p.gas_density, 1),
+              "the liquid-gas capillary limit sqrt((rho_l + rho_g) h^3 / (4 pi gamma))");
+      if (gas > 1)
+        limit(capillary(2.0 * p.gas_density, 2),
+              "the gas-gas film capillary limit sqrt(2 rho_g h^3 / (8 pi gamma))");
     }
     // Gravity: a body starting from rest falls at most CFL h in one step, g dt^2 / 2 <= CFL h.
     const double g = std::sqrt(p.gravity[0] * p.gravity[0] + p.gravity[1] * p.gravity[1] +
                                p.gravity[2] * p.gravity[2]);
-    if (g > 0.0) dt = std::min(dt, std::sqrt(2.0 * p.cfl * h / g));
+    if (g > 0.0) limit(std::sqrt(2.0 * p.cfl * h / g), "the gravity limit sqrt(2 CFL h / |g|)");
   }
+  stable_dt_ = dt;
   const double left = p.end_time - time_;
   // Take the remainder in one step rather than leave a sliver for the next.
   if (dt >= left || left - dt < 1e-6 * dt) dt = left;

@@ -92,6 +92,7 @@ const char* const kNumericOptions[] = {"-dim",
                                        "-tracking_seed_per_cell",
                                        "-tracking_band",
                                        "-tracking_mls_radius",
+                                       "-curvature_mls_radius",
                                        "-tracking_remove_radius"};
 
 void check_numeric_values() {
@@ -203,6 +204,9 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
   }
   {
     static const char* const kLimiterNames[] = {"none", "clamp", "revert"};
+    PetscCall(PetscOptionsReal("-curvature_mls_radius",
+                               "MLS kernel radius of the surface-tension curvature fits (cells)",
+                               nullptr, p.curvature_mls_radius, &p.curvature_mls_radius, nullptr));
     PetscCall(PetscOptionsEList("-velocity_limiter",
                                 "MacCormack limiter of the velocity advection: none, clamp to the "
                                 "stencil's bounds, or revert to semi-Lagrangian there",
@@ -358,6 +362,9 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   require(p.liquid_density > 0, "-liquid_density: must be positive");
   require(p.gas_density > 0, "-gas_density: must be positive");
   require(p.surface_tension >= 0, "-surface_tension: must be >= 0");
+  require(p.curvature_mls_radius >= 1.0 && p.curvature_mls_radius <= 6.0,
+          "-curvature_mls_radius: must lie in [1, 6] cells, got " +
+              std::to_string(p.curvature_mls_radius));
   require(p.vortex_period > 0, "-vortex_period: must be positive");
   require(!(p.flow && p.prescribed_velocity != PrescribedVelocity::none),
           "-flow: the flow solver and -prescribed_velocity exclude each other");

@@ -358,8 +358,9 @@ PressureSolveStats PressureProjection::project(double dt, Vec face_velocity, Vec
   MLSLS_CALL(KSPGetConvergedReason(ksp_, &reason));
   MLSLS_CALL(KSPGetIterationNumber(ksp_, &stats.iterations));
   if (reason < 0)
-    throw RunError(std::string("pressure solve diverged: ") + KSPConvergedReasons[reason] +
-                   " after " + std::to_string(stats.iterations) + " iterations");
+    throw StepFailure(std::string("pressure solve diverged: ") + KSPConvergedReasons[reason] +
+                      " after " + std::to_string(stats.iterations) +
+                      " iterations");
   if (constants_) MLSLS_CALL(MatNullSpaceRemove(constants_, pressure));  // zero mean
   Vec residual = nullptr;
   MLSLS_CALL(VecDuplicate(rhs_, &residual));

@@ -36,6 +36,15 @@ mlsls_cli_error(flow_and_prescribed "-flow: the flow solver and -prescribed_velo
                 -flow -prescribed_velocity solid_rotation)
 mlsls_cli_error(flow_without_tracking "-flow: surface tension needs the curvature" -flow
                 -tracking 0)
+mlsls_cli_error(sphere_mode_not_whole "-scene_sphere_mode: need n,epsilon with a whole n" -scene primitives
+                -scene_spheres 0.5,0.5,0.1 -scene_sphere_mode 2.5,0.05)
+mlsls_cli_error(curvature_radius_range "-curvature_mls_radius: must lie in \\[1, 6\\] cells" -flow
+                -curvature_mls_radius 0.5)
+# Failures mid-run name the step and the stage, and write the last good state first.
+mlsls_cli_error(zero_time_step "step 1, stage time_step: dt = 0.000000 s from the gas-gas film capillary limit.*wrote the last good state \\(step 0"
+                -flow -surface_tension 1e308 -max_steps 3)
+mlsls_cli_error(diverged_pressure_solve "step 1, stage projection: pressure solve diverged: DIVERGED_NANORINF.*wrote the last good state \\(step 0"
+                -flow -gas_density 1e-300 -max_steps 3)
 
 add_test(NAME cli.failed_runs_leave_output_untouched
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/untouched_output.sh ${MLSLS_MPIEXEC}

@@ -1,18 +1,17 @@
 // The mode-2 oscillation of an inviscid 2D drop (VALIDATION.md "Flow"), from
 // inputs/validation/oscillating_drop_2d.opts: r = R (1 + 0.05 cos 2 theta), R 0.1, gamma 1,
-// D/h 12.8, here at density ratio 1 (rho 1 inside and out) for three periods.
+// D/h 12.8, density 1 inside and 1e-3 outside, for three periods.
 //
 // Asserted: inviscid flow cannot gain energy. The total E = kinetic + gamma * length
 // (energy.csv) may only fall, through the scheme's damping; it may rise by no more than a
 // quarter of the oscillation's energy E_osc (the surface energy above that of the circle of
-// equal area), a little over twice the step-to-step noise of the marching-squares length
-// (the largest rise here, 0.09 E_osc, is such noise). MacCormack clamped
-// (-velocity_limiter clamp) gains 0.8 E_osc over these three periods and fails; the default
-// (revert) ends 0.3 E_osc lower.
+// equal area), a little over twice the step-to-step noise of the marching-squares length.
+// Clamped MacCormack (-velocity_limiter clamp) or curvature fits of radius 2
+// (-curvature_mls_radius 2) gain several E_osc here and fail.
 //
 // Printed, not asserted: the period against Lamb's omega^2 = (n^3 - n) gamma /
 // ((rho_in + rho_out) R^3), from the zero crossings of the drop's second moment
-// integral of x^2 - y^2. It is 10% low at this D/h (3% at D/h 25.6), against the 1% bar of
+// integral of x^2 - y^2. It is about 2% slow at this D/h, against the 1% bar of
 // VALIDATION.md, which stays open (issue 5).
 #include <gtest/gtest.h>
 
@@ -50,13 +49,14 @@ double second_moment(const Simulation& simulation) {
   return moment;
 }
 
-TEST(OscillatingDrop, InviscidModeTwoGainsNoEnergy2D) {
-  const double radius = 0.1, gamma = 1.0, rho = 1.0, epsilon = 0.05;
-  const double omega = std::sqrt(6.0 * gamma / (2.0 * rho * radius * radius * radius));
+TEST(OscillatingDrop, InviscidModeTwoGainsNoEnergyAtRatio1000_2D) {
+  const double radius = 0.1, gamma = 1.0, rho_in = 1.0, rho_out = 1e-3, epsilon = 0.05;
+  const double omega =
+      std::sqrt(6.0 * gamma / ((rho_in + rho_out) * radius * radius * radius));
   const double period = 2.0 * M_PI / omega;
   const Parameters p = testing::parameters_from(
       "-options_file " MLSLS_SOURCE_DIR
-      "/inputs/validation/oscillating_drop_2d.opts -gas_density 1 -output_every 0 -end_time " +
+      "/inputs/validation/oscillating_drop_2d.opts -output_every 0 -end_time " +
       std::to_string(3.0 * period) + " -output_dir " +
       testing::scratch_directory("oscillating_drop"));
   Simulation simulation(PETSC_COMM_WORLD, p);
@@ -91,7 +91,7 @@ TEST(OscillatingDrop, InviscidModeTwoGainsNoEnergy2D) {
           ? 2.0 * (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1)
           : 0.0;
   PetscPrintf(PETSC_COMM_WORLD,
-              "oscillating drop 2D, D/h 12.8, ratio 1, %d steps to t = %.4f s: oscillation energy "
+              "oscillating drop 2D, D/h 12.8, ratio 1000, %d steps to t = %.4f s: oscillation energy "
               "%.4e J/m, largest gain %+.4e (%+.3f E_osc), final change %+.4e (%+.3f E_osc); "
               "%zu zero crossings, period %.5f s against Lamb's %.5f s (omega error %+.2f%%)\n",
               static_cast<int>(simulation.step_index()), simulation.time(), oscillation,

@@ -72,12 +72,18 @@ class Simulation {
 
  private:
   // Stages (one file each in src/app/).
+  // Also sets stable_dt_, the step before it is cut to the time left.
   double compute_time_step() const;          // time_step.cpp
   void apply_prescribed_velocity(double t);  // simulation.cpp (flow/prescribed_velocity)
   void track_interfaces();                   // simulation.cpp: paper 4.2.1-4.2.3 in order
   void write_checkpoint_now();               // write_output.cpp
   void update_derived_fields();              // write_output.cpp: density, cell velocity
+  // Throws StepFailure naming the step, the stage, the field and the region of its first
+  // non-finite value (collective).
   void check_finite(const char* stage) const;
+  // The state of the last good step (run() keeps it so that a failing step can write it).
+  void save_good_state();
+  void restore_good_state();
   // energy() with each region's boundary measure (length/area) given.
   Energy energy_of(const std::vector<double>& region_measures) const;
 
@@ -103,9 +109,20 @@ class Simulation {
   Vec pressure_ = nullptr;       // cell pressure
   double time_ = 0.0;
   double dt_ = 0.0;
+  mutable double stable_dt_ = 0.0;  // dt_ before the cut to -end_time (divergence control)
+  mutable const char* time_step_limit_ = "";  // which bound set stable_dt_, for messages
   PetscInt step_ = 0;
   PetscInt last_output_step_ = -1;
   PetscInt last_checkpoint_step_ = -1;
+
+  struct GoodState {
+    Vec chi = nullptr, phi = nullptr, face_velocity = nullptr, pressure = nullptr;
+    Vec level_sets = nullptr;
+    Particles particles;
+    RegionTable regions;
+    double time = 0.0, dt = 0.0;
+    PetscInt step = -1;
+  } good_;
 
   // Derived, for output only.
   Vec density_ = nullptr;

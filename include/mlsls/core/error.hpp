@@ -21,6 +21,13 @@ class RunError : public std::runtime_error {
   explicit RunError(const std::string& what) : std::runtime_error(what) {}
 };
 
+// A step failed on every rank alike (a non-finite field, a diverged pressure solve): the run
+// stops after writing the state of the last good step, and every rank knows it.
+class StepFailure : public RunError {
+ public:
+  explicit StepFailure(const std::string& what) : RunError(what) {}
+};
+
 // A PETSc call returned an error code; PETSc has already printed its own trace.
 class PetscFailure : public std::runtime_error {
  public:

@@ -72,6 +72,10 @@ struct Parameters {
   // stencil's bounds (the default: the only one that keeps an inviscid oscillating drop's
   // energy from growing; see flow_step.cpp).
   PetscInt velocity_limiter = 2;
+  // MLS kernel radius (cells) of the curvature fits of the surface-tension jumps; the
+  // tracking's own fits keep -tracking_mls_radius. Wider than the tracking's 2: the
+  // curvature of moving particles is noise-limited (see flow_step.cpp).
+  double curvature_mls_radius = 3.0;
   double vortex_period = 8.0;         // s; period T of the prescribed velocity (a turn)
   std::string output_dir = "output";  // output directory
   PetscInt output_every = 10;         // steps between field outputs; 0: first and last only
