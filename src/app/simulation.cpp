@@ -211,6 +211,16 @@ void Simulation::track_interfaces() {
   tracking_stats_.lost = correction.lost;
   tracking_stats_.disagreeing = correction.disagreeing;
   tracking_stats_.subcell = correction.subcell;
+  // With -flow each particle then moves to the foot of its region's MLS surface. Without it,
+  // the roughness below the fits' scale (2 cells) that advection and reseeding leave is seen
+  // by no fit, so nothing restores it: in the inviscid mode-2 drop it grew to 0.04 h RMS
+  // (0.06 h at D/h 25.6, 0.37 h at worst) against 0.001 h settled, and the curvature that
+  // 0.01 h of noise already spoils by 12% drove spurious flow. One pass costs about as much
+  // as the rest of grid_to_particles. Prescribed-velocity runs keep their particles: the
+  // pass rounds corners (Zalesak's disk: area +1.2% per turn instead of -0.08%).
+  if (t.settle_passes > 0)
+    settle_onto_mls_surfaces(*grid_, t, static_cast<int>(regions_.size()), *exchange_, particles_,
+                             static_cast<int>(t.settle_passes));
   MLSLS_CALL(PetscLogStagePop());
   stage_seconds_.grid_to_particles += MPI_Wtime() - start;
   if (monitor_tracking_) {

@@ -93,7 +93,8 @@ const char* const kNumericOptions[] = {"-dim",
                                        "-tracking_band",
                                        "-tracking_mls_radius",
                                        "-curvature_mls_radius",
-                                       "-tracking_remove_radius"};
+                                       "-tracking_remove_radius",
+                                       "-tracking_settle_passes"};
 
 void check_numeric_values() {
   for (const char* name : kNumericOptions) {
@@ -295,6 +296,10 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
     PetscCall(PetscOptionsBool("-tracking_monitor", "Print tracking counts every step", nullptr,
                                monitor, &monitor, nullptr));
     t.monitor = monitor == PETSC_TRUE;
+    PetscCall(PetscOptionsInt("-tracking_settle_passes",
+                              "Passes of the particles onto their MLS surfaces each step (default "
+                              "1 with -flow, 0 without)",
+                              nullptr, t.settle_passes, &t.settle_passes, nullptr));
     PetscCall(PetscOptionsReal("-tracking_remove_radius",
                                "Particle removal distance r_RM (cells; 0: from n_seed)", nullptr,
                                t.remove_radius, &t.remove_radius, nullptr));
@@ -362,6 +367,10 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   require(p.liquid_density > 0, "-liquid_density: must be positive");
   require(p.gas_density > 0, "-gas_density: must be positive");
   require(p.surface_tension >= 0, "-surface_tension: must be >= 0");
+  require(p.tracking.settle_passes >= -1 && p.tracking.settle_passes <= 4,
+          "-tracking_settle_passes: must lie in 0..4, got " +
+              std::to_string(p.tracking.settle_passes));
+  if (p.tracking.settle_passes < 0) p.tracking.settle_passes = p.flow ? 1 : 0;
   require(p.curvature_mls_radius >= 1.0 && p.curvature_mls_radius <= 6.0,
           "-curvature_mls_radius: must lie in [1, 6] cells, got " +
               std::to_string(p.curvature_mls_radius));

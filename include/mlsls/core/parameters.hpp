@@ -50,6 +50,9 @@ struct TrackingParameters {
   double band = 4.0;           // narrow band r_N (cells)
   double mls_radius = 2.0;     // MLS kernel radius r_mls (cells)
   double remove_radius = 0.0;  // r_RM (cells); 0: h / (2 n_seed) in 2D, h / (2 sqrt(n_seed)) in 3D
+  // Passes of every particle onto its region's MLS surface after each grid-to-particle
+  // correction; -1: 1 with -flow, 0 without (see simulation.cpp, track_interfaces).
+  PetscInt settle_passes = -1;
 };
 
 struct Parameters {
