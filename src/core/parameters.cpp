@@ -75,6 +75,7 @@ const char* const kNumericOptions[] = {"-dim",
                                        "-surface_tension",
                                        "-vortex_period",
                                        "-scene_liquid_below",
+                                       "-scene_liquid_wave",
                                        "-scene_boxes",
                                        "-scene_box_velocities",
                                        "-scene_spheres",
@@ -228,6 +229,10 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
   }
   PetscCall(read_phase(PetscOptionsObject, "-scene_ambient_phase", "Phase of the ambient region 0",
                        s.ambient_phase));
+  PetscCall(read_real_list(PetscOptionsObject, "-scene_liquid_wave",
+                           "A cosine wave a,lambda on the tank's surface: height + a cos(2 pi x / "
+                           "lambda) (m), the capillary wave",
+                           s.liquid_wave));
   PetscCall(PetscOptionsReal("-scene_liquid_below",
                              "Liquid tank below this height along the last axis (m); <0: none",
                              nullptr, s.liquid_below, &s.liquid_below, nullptr));
@@ -403,6 +408,10 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
               " values per box (lo_x,lo_y" + (p.dim == 3 ? ",lo_z" : "") + ",hi_x,hi_y" +
               (p.dim == 3 ? ",hi_z" : "") + "), got " + std::to_string(s.sphere_cuts.size()) +
               " (" + describe(s.sphere_cuts) + ")");
+  require(s.liquid_wave.empty() ||
+              (s.liquid_wave.size() == 2 && s.liquid_wave[1] > 0 && s.liquid_below >= 0),
+          "-scene_liquid_wave: need a,lambda with lambda > 0, on a tank (-scene_liquid_below), "
+          "got " + describe(s.liquid_wave));
   require(s.sphere_mode.empty() ||
               (s.sphere_mode.size() == 2 && s.sphere_mode[0] >= 1 &&
                s.sphere_mode[0] == std::floor(s.sphere_mode[0]) && std::fabs(s.sphere_mode[1]) < 1),

@@ -1,18 +1,54 @@
 #include "mlsls/levelset/region_surfaces.hpp"
 
 #include <algorithm>
+#include <cstdint>
+
+#include "mlsls/levelset/tracking.hpp"
 
 namespace mlsls {
 
 RegionSurfaces::RegionSurfaces(const Grid& grid, const TrackingParameters& t,
                                const Particles& particles, int region_count) {
-  origin_.resize(particles.size());
+  // Mirror images across the domain walls: where an interface meets a free-slip wall it
+  // meets it at 90 degrees, so its reflection continues it, and fits near the wall see a
+  // surface on both sides instead of extrapolating a one-sided quadratic (which bent the
+  // capillary wave's ends and drove flow along the walls). Every particle within the fits'
+  // reach of a wall gets one image per nonempty set of the walls it is near (corners get
+  // the double reflection too). Images are never written back: origin() is kImage.
+  Particles all = particles;
+  std::vector<size_t> source(particles.size());
+  for (size_t p = 0; p < source.size(); ++p) source[p] = p;
+  const double reach = tracking_halo_width(grid, t);
+  const int dim = grid.dim();
+  for (size_t p = 0; p < particles.size(); ++p) {
+    int walls[3], count = 0;  // wall index 2 d (lower) or 2 d + 1 (upper)
+    for (int d = 0; d < dim; ++d) {
+      if (particles.position[d][p] - grid.lower()[d] < reach) walls[count++] = 2 * d;
+      if (grid.upper()[d] - particles.position[d][p] < reach) walls[count++] = 2 * d + 1;
+    }
+    for (int mask = 1; mask < (1 << count); ++mask) {
+      double x[3], n[3];
+      std::int64_t code = 0;
+      for (int d = 0; d < 3; ++d) x[d] = particles.position[d][p], n[d] = particles.normal[d][p];
+      for (int w = 0; w < count; ++w) {
+        if (!(mask & (1 << w))) continue;
+        const int d = walls[w] / 2;
+        const double wall = walls[w] % 2 ? grid.upper()[d] : grid.lower()[d];
+        x[d] = 2.0 * wall - x[d];
+        n[d] = -n[d];
+        code |= std::int64_t{1} << walls[w];
+      }
+      all.push_back(x, n, particles.region[p], -(particles.id[p] * 64 + code) - 1);
+      source.push_back(kImage);
+    }
+  }
+  origin_.resize(all.size());
   for (size_t p = 0; p < origin_.size(); ++p) origin_[p] = p;
   std::sort(origin_.begin(), origin_.end(), [&](size_t a, size_t b) {
-    return particles.region[a] != particles.region[b] ? particles.region[a] < particles.region[b]
-                                                      : particles.id[a] < particles.id[b];
+    return all.region[a] != all.region[b] ? all.region[a] < all.region[b] : all.id[a] < all.id[b];
   });
-  for (size_t p : origin_) sorted_.append(particles, p);
+  for (size_t p : origin_) sorted_.append(all, p);
+  for (size_t& p : origin_) p = source[p];
   start_ = sorted_.region_starts(region_count);
   params_.fit_radius = t.mls_radius * grid.h();
   params_.closest_radius = t.band * grid.h();

@@ -138,6 +138,10 @@ Scene make_scene(const Parameters& p) {
     tank.phase = Phase::liquid;
     tank.axis = dim - 1;
     tank.height = o.liquid_below;
+    if (!o.liquid_wave.empty()) {
+      tank.wave_amplitude = o.liquid_wave[0];
+      tank.wave_length = o.liquid_wave[1];
+    }
     tank.label = "liquid tank";
     scene.primitives.push_back(tank);
   }
@@ -235,7 +239,7 @@ void build_scene(const Scene& scene, const Parameters& p, const Grid& grid, Regi
   // Distance from x, inside a box or tank, to that primitive's faces inside the domain
   // (faces on the domain walls are walls, not interfaces).
   auto interior_distance = [&](const Primitive& s, const std::array<double, 3>& x) {
-    if (s.kind == Primitive::Kind::half_space) return s.height - x[s.axis];
+    if (s.kind == Primitive::Kind::half_space) return -s.signed_distance(x, dim);
     double best = std::numeric_limits<double>::infinity();
     const double tolerance = 1e-12 * grid.h();
     for (int d = 0; d < dim; ++d) {

@@ -23,6 +23,7 @@ struct SceneParameters {
   ScenePreset preset = ScenePreset::four_bubbles;
   Phase ambient_phase = Phase::gas;  // phase of region 0, whatever no primitive covers
   double liquid_below = -1.0;        // m; a liquid tank below this height (last axis); <0: none
+  std::vector<double> liquid_wave;   // a,lambda: the tank's surface at height + a cos(2 pi x / lambda)
   std::vector<double> boxes;         // lo..., hi... per box (2*dim values each), m
   Phase box_phase = Phase::liquid;
   std::vector<double> box_velocities;  // initial velocity per box (dim values), m/s

@@ -24,7 +24,9 @@ class RegionSurfaces {
   size_t begin(int region) const { return start_[region]; }
   size_t end(int region) const { return start_[region + 1]; }
   const Particles& sorted() const { return sorted_; }
-  // Index in the particles given to the constructor of sorted particle k.
+  // Index in the particles given to the constructor of sorted particle k, or kImage for a
+  // mirror image across a wall (larger than any index: callers skip it like a halo copy).
+  static constexpr size_t kImage = static_cast<size_t>(-1);
   size_t origin(size_t k) const { return origin_[k]; }
   const mls::SurfaceParams& params() const { return params_; }
   // The cell list of `region`'s particles (any query radius works; cells are r_mls wide).

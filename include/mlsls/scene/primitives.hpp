@@ -44,6 +44,8 @@ struct Primitive {
   std::array<double, 3> upper = {0, 0, 0};     // box
   int axis = 1;                                // half space: the region x[axis] < height
   double height = 0.0;                         // half space
+  double wave_amplitude = 0.0;                 // half space: height + a cos(2 pi x / lambda)
+  double wave_length = 1.0;                    // half space: lambda
   std::array<double, 3> velocity = {0, 0, 0};  // initial velocity of the region, m/s
   std::string label;                           // for messages: "sphere 3 (line 7 of f.csv)"
 
@@ -74,8 +76,9 @@ struct Primitive {
           distance = std::max(distance, -box_signed_distance(cut.lower, cut.upper, x, dim));
         return distance;
       }
-      case Kind::half_space:
-        return x[axis] - height;
+      case Kind::half_space:  // with a wave, exact on the zero set, |grad| = 1 + O((a k)^2)
+        return x[axis] - height -
+               wave_amplitude * std::cos(2.0 * M_PI * x[0] / wave_length);
       case Kind::box:
         return box_signed_distance(lower, upper, x, dim);
     }
