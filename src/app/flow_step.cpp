@@ -84,9 +84,7 @@ void Simulation::solve_flow() {
     MLSLS_CALL(VecRestoreArray(target_divergence_, &s));
     MLSLS_CALL(VecRestoreArrayRead(chi_, &region_of));
   }
-  std::vector<double> density;
-  for (const Region& r : regions_.rows()) density.push_back(r.density);
-  compute_face_density(*grid_, phi_, chi_, density, face_density_);
+  compute_face_density(*grid_, phi_, chi_, regions_.densities(), face_density_);
   projection_->set_face_density(face_density_);
   PressureSolveStats stats;
   try {

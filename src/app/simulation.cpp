@@ -147,10 +147,12 @@ void Simulation::step() {
   // Velocity u_G for this step: from the flow solver (5.1) with -flow, else the analytic
   // field at t^{n+1/2} (midpoint rule) when one is prescribed.
   const double start = MPI_Wtime();
-  dt_ = compute_time_step();
+  const TimeStep time_step = compute_time_step();
+  dt_ = time_step.dt;
+  stable_dt_ = time_step.stable;
   if (!(stable_dt_ > 0.0) || !std::isfinite(stable_dt_))
     throw StepFailure("stage time_step: dt = " + std::to_string(stable_dt_) + " s from " +
-                      time_step_limit_ + " (check the densities, -surface_tension and -gravity)");
+                      time_step.limit + " (check the densities, -surface_tension and -gravity)");
   if (!(dt_ > 0.0))
     throw RunError("step " + std::to_string(step_ + 1) +
                    ": no time left to -end_time (t = " + std::to_string(time_) + " s)");

@@ -9,7 +9,7 @@
 
 namespace mlsls {
 
-double Simulation::compute_time_step() const {
+Simulation::TimeStep Simulation::compute_time_step() const {
   const Parameters& p = parameters_;
   double max_speed = 0.0;
   if (p.prescribed_velocity != PrescribedVelocity::none) {
@@ -29,9 +29,9 @@ double Simulation::compute_time_step() const {
     MLSLS_CALL(VecNorm(face_velocity_, NORM_INFINITY, &max_speed));
   }
   double dt = p.max_dt;
-  time_step_limit_ = "-max_dt";
+  const char* binding = "-max_dt";
   auto limit = [&](double bound, const char* name) {
-    if (!(bound >= dt)) dt = bound, time_step_limit_ = name;  // NaN bounds win: reported
+    if (!(bound >= dt)) dt = bound, binding = name;  // NaN bounds win: reported
   };
   const double h = grid_->h();
   if (max_speed > 0.0) limit(p.cfl * h / max_speed, "the advection CFL limit");
@@ -56,11 +56,11 @@ double Simulation::compute_time_step() const {
                                p.gravity[2] * p.gravity[2]);
     if (g > 0.0) limit(std::sqrt(2.0 * p.cfl * h / g), "the gravity limit sqrt(2 CFL h / |g|)");
   }
-  stable_dt_ = dt;
+  TimeStep step{dt, dt, binding};
   const double left = p.end_time - time_;
   // Take the remainder in one step rather than leave a sliver for the next.
-  if (dt >= left || left - dt < 1e-6 * dt) dt = left;
-  return dt;
+  if (dt >= left || left - dt < 1e-6 * dt) step.dt = left;
+  return step;
 }
 
 }  // namespace mlsls

@@ -117,9 +117,7 @@ Energy Simulation::energy_of(const std::vector<double>& region_measures) const {
   // Kinetic: sum over faces of rho_f u_f^2 h^dim / 2, rho_f as in the projection.
   Vec face_density = nullptr;
   MLSLS_CALL(VecDuplicate(face_velocity_, &face_density));
-  std::vector<double> density;
-  for (const Region& r : regions_.rows()) density.push_back(r.density);
-  compute_face_density(*grid_, phi_, chi_, density, face_density);
+  compute_face_density(*grid_, phi_, chi_, regions_.densities(), face_density);
   const PetscScalar* u = nullptr;
   const PetscScalar* rho = nullptr;
   PetscInt n = 0;

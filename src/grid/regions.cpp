@@ -6,16 +6,11 @@
 
 namespace mlsls {
 
-namespace {
-
-// Smoothed Heaviside of half-width eps: 0 below -eps, 1 above eps.
-double heaviside(double x, double eps) {
+double smoothed_heaviside(double x, double eps) {
   if (x <= -eps) return 0.0;
   if (x >= eps) return 1.0;
   return 0.5 * (1.0 + x / eps + std::sin(M_PI * x / eps) / M_PI);
 }
-
-}  // namespace
 
 void RegionTable::update_statistics(const Grid& grid, Vec chi, Vec cell_velocity,
                                     const SlotView* slots) {
@@ -51,7 +46,7 @@ void RegionTable::update_statistics(const Grid& grid, Vec chi, Vec cell_velocity
             if (cell[2 * s] == kNoRegion) continue;
             const long r = std::lround(cell[2 * s]);
             own_slot = own_slot || r == region;
-            add(r, heaviside(-cell[2 * s + 1], 1.5 * grid.h()));
+            add(r, smoothed_heaviside(-cell[2 * s + 1], 1.5 * grid.h()));
           }
         }
         if (!own_slot) add(region, 1.0);
@@ -71,6 +66,12 @@ void RegionTable::update_statistics(const Grid& grid, Vec chi, Vec cell_velocity
       row.velocity[d] = s[0] > 0 ? s[4 + d] / s[0] : 0.0;
     }
   }
+}
+
+std::vector<double> RegionTable::densities() const {
+  std::vector<double> density;
+  for (const Region& row : rows_) density.push_back(row.density);
+  return density;
 }
 
 std::vector<double> RegionTable::pack() const {

@@ -52,9 +52,8 @@ DropResult static_drop(int dim) {
   DropResult result;
   result.stats = surface_tension_jumps(grid, p.tracking, particles, simulation.regions(),
                                        simulation.chi(), simulation.phi(), gamma, jump);
-  std::vector<double> region_density;
-  for (const Region& r : simulation.regions().rows()) region_density.push_back(r.density);
-  compute_face_density(grid, simulation.phi(), simulation.chi(), region_density, density);
+  compute_face_density(grid, simulation.phi(), simulation.chi(), simulation.regions().densities(),
+                       density);
   MLSLS_CALL(VecSet(velocity, 0.0));
   MLSLS_CALL(VecSet(pressure, 0.0));
   PressureProjection projection(grid);

@@ -35,11 +35,8 @@ double wave_amplitude(const Simulation& simulation, long liquid) {
     double height = 0.0;  // liquid height of the column above the bottom wall
     for (long j = 0; j < ny; ++j) {
       const long c = j * nx + i;
-      const double x = std::lround(chi[c]) == liquid ? -phi[c] : phi[c];  // -s
-      height += (x <= -eps ? 0.0
-                           : x >= eps ? 1.0
-                                      : 0.5 * (1.0 + x / eps + std::sin(M_PI * x / eps) / M_PI)) *
-                h;
+      const double s = std::lround(chi[c]) == liquid ? phi[c] : -phi[c];  // signed distance
+      height += smoothed_heaviside(-s, eps) * h;
     }
     const double eta = height - 0.5 * ny * h;  // the layer fills the lower half
     amplitude += 2.0 / width * eta * std::cos(2.0 * M_PI * (i + 0.5) * h) * h;

@@ -39,10 +39,7 @@ double second_moment(const Simulation& simulation) {
     for (long i = 0; i < n; ++i) {
       const long c = j * n + i;
       const double s = std::lround(chi[c]) == 1 ? phi[c] : -phi[c];
-      const double x = -s;
-      const double heaviside =
-          x <= -eps ? 0.0
-                    : x >= eps ? 1.0 : 0.5 * (1.0 + x / eps + std::sin(M_PI * x / eps) / M_PI);
+      const double heaviside = smoothed_heaviside(-s, eps);
       const double dx = (i + 0.5) * h - 0.5, dy = (j + 0.5) * h - 0.5;
       moment += heaviside * (dx * dx - dy * dy) * h * h;
     }

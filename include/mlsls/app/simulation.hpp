@@ -72,8 +72,12 @@ class Simulation {
 
  private:
   // Stages (one file each in src/app/).
-  // Also sets stable_dt_, the step before it is cut to the time left.
-  double compute_time_step() const;          // time_step.cpp
+  struct TimeStep {
+    double dt;           // the step taken: stable, or cut to the time left to -end_time
+    double stable;       // before the cut (divergence control's gains use it)
+    const char* limit;   // the bound that set `stable`, for messages
+  };
+  TimeStep compute_time_step() const;        // time_step.cpp
   void apply_prescribed_velocity(double t);  // simulation.cpp (flow/prescribed_velocity)
   void track_interfaces();                   // simulation.cpp: paper 4.2.1-4.2.3 in order
   void write_checkpoint_now();               // write_output.cpp
@@ -109,8 +113,7 @@ class Simulation {
   Vec pressure_ = nullptr;       // cell pressure
   double time_ = 0.0;
   double dt_ = 0.0;
-  mutable double stable_dt_ = 0.0;  // dt_ before the cut to -end_time (divergence control)
-  mutable const char* time_step_limit_ = "";  // which bound set stable_dt_, for messages
+  double stable_dt_ = 0.0;  // dt_ before the cut to -end_time (divergence control)
   PetscInt step_ = 0;
   PetscInt last_output_step_ = -1;
   PetscInt last_checkpoint_step_ = -1;

@@ -14,6 +14,10 @@
 
 namespace mlsls {
 
+// Smoothed Heaviside of half-width eps: 0 below -eps, 1 above eps (the volume fraction a cell
+// at signed distance -x inside a region counts to it, see update_statistics).
+double smoothed_heaviside(double x, double eps);
+
 struct Region {
   PetscInt id = 0;
   Phase phase = Phase::gas;
@@ -35,6 +39,8 @@ class RegionTable {
   size_t size() const { return rows_.size(); }
   const Region& operator[](size_t i) const { return rows_[i]; }
   Region& operator[](size_t i) { return rows_[i]; }
+  // Each region's density, in region order (compute_face_density's argument).
+  std::vector<double> densities() const;
 
   // Volume, centroid and mean velocity of every region, collective and identical on all
   // ranks. Without level sets a cell counts wholly to region chi (first order in h). With
