@@ -42,6 +42,7 @@ mlsls_add_mpi_test(test_pressure_projection SOURCES flow/test_pressure_projectio
 mlsls_add_mpi_test(test_surface_tension SOURCES flow/test_surface_tension.cpp)
 mlsls_add_mpi_test(test_advect_velocity SOURCES flow/test_advect_velocity.cpp)
 mlsls_add_mpi_test(test_tracking SOURCES validation/test_tracking.cpp)
+mlsls_add_mpi_test(test_topology SOURCES validation/test_topology.cpp)
 # Zalesak's disk runs inputs/validation/zalesak.opts from the source tree.
 mlsls_add_mpi_test(test_zalesak SOURCES validation/test_zalesak.cpp)
 target_compile_definitions(test_zalesak PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

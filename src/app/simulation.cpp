@@ -223,6 +223,13 @@ void Simulation::track_interfaces() {
   if (t.settle_passes > 0)
     settle_onto_mls_surfaces(*grid_, t, static_cast<int>(regions_.size()), *exchange_, particles_,
                              static_cast<int>(t.settle_passes));
+  // 4.2.4: regions in several pieces split; pieces too small to resolve join their
+  // surroundings.
+  topology_events_ =
+      evolve_topology(*grid_, t, regions_, chi_, *level_sets_, particles_).events;
+  for (const TopologyEvent& event : topology_events_)
+    PetscPrintf(comm_, "  step %lld topology: %s\n", static_cast<long long>(step_ + 1),
+                describe(event, regions_).c_str());
   MLSLS_CALL(PetscLogStagePop());
   stage_seconds_.grid_to_particles += MPI_Wtime() - start;
   if (monitor_tracking_) {

@@ -95,7 +95,8 @@ const char* const kNumericOptions[] = {"-dim",
                                        "-tracking_mls_radius",
                                        "-curvature_mls_radius",
                                        "-tracking_remove_radius",
-                                       "-tracking_settle_passes"};
+                                       "-tracking_settle_passes",
+                                       "-tracking_min_fragment_radius"};
 
 void check_numeric_values() {
   for (const char* name : kNumericOptions) {
@@ -308,6 +309,11 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
     PetscCall(PetscOptionsReal("-tracking_remove_radius",
                                "Particle removal distance r_RM (cells; 0: from n_seed)", nullptr,
                                t.remove_radius, &t.remove_radius, nullptr));
+    PetscCall(PetscOptionsReal(
+        "-tracking_min_fragment_radius",
+        "A piece split off a region joins the region around it below this equivalent radius "
+        "(cells; 0: every piece becomes a region)",
+        nullptr, t.min_fragment_radius, &t.min_fragment_radius, nullptr));
   }
   // Output and restart.
   {
@@ -376,6 +382,9 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
           "-tracking_settle_passes: must lie in 0..4, got " +
               std::to_string(p.tracking.settle_passes));
   if (p.tracking.settle_passes < 0) p.tracking.settle_passes = p.flow ? 1 : 0;
+  require(p.tracking.min_fragment_radius >= 0.0 && p.tracking.min_fragment_radius <= 10.0,
+          "-tracking_min_fragment_radius: must lie in [0, 10] cells, got " +
+              std::to_string(p.tracking.min_fragment_radius));
   require(p.curvature_mls_radius >= 1.0 && p.curvature_mls_radius <= 6.0,
           "-curvature_mls_radius: must lie in [1, 6] cells, got " +
               std::to_string(p.curvature_mls_radius));

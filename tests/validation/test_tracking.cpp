@@ -13,7 +13,7 @@ namespace mlsls {
 namespace {
 
 struct TrackingRun {
-  std::vector<double> initial_volume, final_volume, final_area;
+  std::vector<double> initial_volume, final_volume, final_area, final_target;
   long long worst_overlap = 0, worst_vacuum = 0, lost = 0;
   std::vector<double> chi, phi;
   long long particles = 0;
@@ -37,6 +37,7 @@ TrackingRun run(const std::string& options, MPI_Comm comm = PETSC_COMM_WORLD) {
   for (const Region& r : simulation.regions().rows()) {
     result.final_volume.push_back(r.volume);
     result.final_area.push_back(r.area);
+    result.final_target.push_back(r.target_volume);
   }
   result.chi = testing::gather_natural(simulation.grid().cell_dm(), simulation.chi());
   result.phi = testing::gather_natural(simulation.grid().cell_dm(), simulation.phi());
@@ -72,8 +73,15 @@ TEST(Tracking, FourTouchingRegionsRotateWithoutVacuumOrOverlap) {
           "-prescribed_velocity solid_rotation -vortex_period 6.283185307179586 -end_time 1 "
           "-max_dt 1 -output_every 0 -output_dir " +
           testing::scratch_directory("four_regions"));
-  ASSERT_EQ(r.final_volume.size(), 5u);
+  // The ambient gas enclosed by the four disks is a piece of its own from the start: it
+  // splits off as region 5 (paper 4.2.4) and keeps the area between the disks.
+  ASSERT_EQ(r.final_volume.size(), 6u);
   for (size_t region = 1; region < 5; ++region) EXPECT_LT(relative_change(r, region), 1e-2);
+  // Its volume falls short of the exact area by the four cusps' tips, thinner than a cell
+  // (measured: -4.2%); its target, its share of the ambient's, matches what it holds.
+  const double pocket = 0.2 * 0.2 - M_PI * 0.099 * 0.099;
+  EXPECT_NEAR(r.final_volume[5], pocket, 0.05 * pocket);
+  EXPECT_NEAR(r.final_target[5], r.final_volume[5], 0.01 * r.final_volume[5]);
   EXPECT_EQ(r.worst_overlap, 0);
   EXPECT_EQ(r.worst_vacuum, 0);  // issue 4's bar, cusps included
 }

@@ -11,6 +11,7 @@
 #include "mlsls/flow/pressure_projection.hpp"
 #include "mlsls/grid/grid.hpp"
 #include "mlsls/grid/regions.hpp"
+#include "mlsls/levelset/topology.hpp"
 #include "mlsls/io/output.hpp"
 #include "mlsls/io/surfaces.hpp"
 #include "mlsls/levelset/regional_level_sets.hpp"
@@ -59,6 +60,8 @@ class Simulation {
   const Particles& particles() const { return particles_; }
   RegionalLevelSets* level_sets() const { return level_sets_.get(); }
   const TrackingStats& tracking_stats() const { return tracking_stats_; }
+  // Splits and absorbed fragments of the last step (paper 4.2.4), identical on all ranks.
+  const std::vector<TopologyEvent>& topology_events() const { return topology_events_; }
   // Seconds per stage so far, the largest over the ranks for each stage (collective).
   StageTimes stage_times() const;
   double time() const { return time_; }
@@ -104,6 +107,7 @@ class Simulation {
   std::unique_ptr<RegionalLevelSets> level_sets_;  // null without tracking
   Particles particles_;                            // MLSLS particles E (checkpointed)
   TrackingStats tracking_stats_;
+  std::vector<TopologyEvent> topology_events_;
   bool monitor_tracking_ = false;  // -tracking_monitor: one line of tracking counts per step
 
   // State (checkpointed).

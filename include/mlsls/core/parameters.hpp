@@ -54,6 +54,9 @@ struct TrackingParameters {
   // Passes of every particle onto its region's MLS surface after each grid-to-particle
   // correction; -1: 1 with -flow, 0 without (see simulation.cpp, track_interfaces).
   PetscInt settle_passes = -1;
+  // Pieces split off a region (paper 4.2.4) with an equivalent radius below this (cells) join
+  // the region around them instead of becoming regions of their own (topology.hpp).
+  double min_fragment_radius = 2.5;
 };
 
 struct Parameters {

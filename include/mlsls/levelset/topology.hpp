@@ -1,0 +1,49 @@
+// Topological evolution (paper 4.2.4, the fourth stage of the geometric evolution): the
+// connected components of every region on the indicator chi_G.
+//   - Splitting: a region in several pieces keeps its largest; each other piece becomes a
+//     new region of the same phase, with its share of the region's target volume, and the
+//     particles and level-set slots nearest to it.
+//   - Fragments too small to resolve (equivalent radius below -tracking_min_fragment_radius
+//     cells; a ball that small is narrower than the MLS fits, and its curvature, of order
+//     1/h, drives spurious pressure spikes) join the region around them instead, with their
+//     particles and those of the surrounding region's boundary next to them dropped, and the
+//     volume moved between the two regions' targets.
+// Merging (two touching liquid regions becoming one) is not implemented yet.
+#pragma once
+
+#include <petscvec.h>
+
+#include <string>
+#include <vector>
+
+#include "mlsls/core/parameters.hpp"
+#include "mlsls/grid/grid.hpp"
+#include "mlsls/grid/regions.hpp"
+#include "mlsls/levelset/regional_level_sets.hpp"
+#include "mlsls/particles/particles.hpp"
+
+namespace mlsls {
+
+struct TopologyEvent {
+  enum class Kind { split, absorbed } kind = Kind::split;
+  int region = 0;         // the region that lost the piece
+  int into = 0;           // split: the new region; absorbed: the region that took the cells
+  long long cells = 0;    // cells of the piece
+};
+
+struct TopologyStats {
+  std::vector<TopologyEvent> events;  // identical on all ranks, in component order
+  long long particles_dropped = 0;    // by absorbed fragments, all ranks
+};
+
+// Collective; the result does not depend on the rank count. chi, the slots of `level_sets`
+// (ghosts refreshed) and the owned `particles` are updated; new regions are appended to
+// `regions`.
+TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracking,
+                              RegionTable& regions, Vec chi, RegionalLevelSets& level_sets,
+                              Particles& particles);
+
+// One line per event, e.g. "region 0 (ambient): 17 cells joined region 2 (sphere 2)".
+std::string describe(const TopologyEvent& event, const RegionTable& regions);
+
+}  // namespace mlsls

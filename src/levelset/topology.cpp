@@ -1,0 +1,503 @@
+// Topological evolution (paper 4.2.4): connected components of each region on chi_G, split
+// into new regions or, when too small to resolve, absorbed by the region around them.
+//
+// Components are labelled by the smallest global index of their cells, which no rank count
+// changes: union-find inside each rank's cells, then rounds of ghost exchange in which a
+// component takes a smaller label from a touching ghost cell of the same region, until no
+// label changes anywhere. Cells touch through faces, edges and corners (the 3^dim
+// neighbourhood), so that a film one cell thick along a diagonal stays one piece.
+#include "mlsls/levelset/topology.hpp"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <tuple>
+#include <type_traits>
+#include <utility>
+
+#include "mlsls/core/error.hpp"
+#include "mlsls/grid/dmda_arrays.hpp"
+
+namespace mlsls {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Owned cells of this rank with their ghosted neighbourhood.
+class CellWalker {
+ public:
+  explicit CellWalker(const Grid& grid)
+      : grid_(grid), owned_(grid.owned()), ghosted_(ghosted_box(grid.cell_dm(), grid.dim())) {
+    for (int d = 0; d < 3; ++d) n_[d] = owned_.end[d] - owned_.begin[d];
+  }
+  PetscInt count() const { return n_[0] * n_[1] * n_[2]; }
+  void cell_of(PetscInt c, PetscInt ijk[3]) const {
+    ijk[0] = owned_.begin[0] + c % n_[0];
+    ijk[1] = owned_.begin[1] + (c / n_[0]) % n_[1];
+    ijk[2] = owned_.begin[2] + c / (n_[0] * n_[1]);
+  }
+  bool is_owned(PetscInt i, PetscInt j, PetscInt k) const {
+    return i >= owned_.begin[0] && i < owned_.end[0] && j >= owned_.begin[1] &&
+           j < owned_.end[1] && k >= owned_.begin[2] && k < owned_.end[2];
+  }
+  PetscInt owned_index(PetscInt i, PetscInt j, PetscInt k) const {
+    return ((k - owned_.begin[2]) * n_[1] + (j - owned_.begin[1])) * n_[0] + (i - owned_.begin[0]);
+  }
+  PetscInt ghosted_index(PetscInt i, PetscInt j, PetscInt k) const {
+    return ghosted_.index(i, j, k);
+  }
+  double global_index(PetscInt i, PetscInt j, PetscInt k) const {
+    return static_cast<double>(i) +
+           static_cast<double>(grid_.cells()[0]) *
+               (static_cast<double>(j) + static_cast<double>(grid_.cells()[1]) * k);
+  }
+  // f(i, j, k) for each in-domain cell of the 3^dim neighbourhood of (i, j, k), itself excluded.
+  template <typename F>
+  void neighbours(const PetscInt ijk[3], F f) const {
+    const int reach_z = grid_.dim() == 3 ? 1 : 0;
+    for (int dk = -reach_z; dk <= reach_z; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          if (di == 0 && dj == 0 && dk == 0) continue;
+          const PetscInt a = ijk[0] + di, b = ijk[1] + dj, e = ijk[2] + dk;
+          if (a < 0 || b < 0 || e < 0 || a >= grid_.cells()[0] || b >= grid_.cells()[1] ||
+              (grid_.dim() == 3 && e >= grid_.cells()[2]))
+            continue;
+          f(a, b, e);
+        }
+  }
+
+ private:
+  const Grid& grid_;
+  CellRange owned_;
+  ArrayBox ghosted_;
+  PetscInt n_[3];
+};
+
+long region_at(const PetscScalar* values, PetscInt index) {
+  return std::lround(PetscRealPart(values[index]));
+}
+
+// Union-find over the owned cells.
+class DisjointSets {
+ public:
+  explicit DisjointSets(PetscInt n) : parent_(static_cast<size_t>(n)) {
+    std::iota(parent_.begin(), parent_.end(), PetscInt{0});
+  }
+  PetscInt find(PetscInt a) {
+    while (parent_[a] != a) a = parent_[a] = parent_[parent_[a]];
+    return a;
+  }
+  void unite(PetscInt a, PetscInt b) {
+    a = find(a), b = find(b);
+    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+  }
+
+ private:
+  std::vector<PetscInt> parent_;
+};
+
+// Label of every owned cell: the smallest global index of its component. Returns a global
+// vector of cell_dm (the caller restores it).
+Vec label_components(const Grid& grid, const CellWalker& walk, Vec chi) {
+  const DM dm = grid.cell_dm();
+  const LocalCopy chi_local(dm, chi, -1.0);
+  const PetscScalar* region = chi_local.values();
+  const PetscInt n = walk.count();
+  DisjointSets sets(n);
+  std::vector<PetscInt> boundary;  // owned cells with an owned-by-others neighbour
+  for (PetscInt c = 0; c < n; ++c) {
+    PetscInt ijk[3];
+    walk.cell_of(c, ijk);
+    const long own = region_at(region, walk.ghosted_index(ijk[0], ijk[1], ijk[2]));
+    bool on_boundary = false;
+    walk.neighbours(ijk, [&](PetscInt a, PetscInt b, PetscInt e) {
+      if (!walk.is_owned(a, b, e)) {
+        on_boundary = true;
+        return;
+      }
+      if (region_at(region, walk.ghosted_index(a, b, e)) == own)
+        sets.unite(c, walk.owned_index(a, b, e));
+    });
+    if (on_boundary) boundary.push_back(c);
+  }
+  // Smallest global index per local set, then across ranks.
+  std::vector<double> smallest(static_cast<size_t>(n), 0.0);
+  for (PetscInt c = 0; c < n; ++c) {
+    PetscInt ijk[3];
+    walk.cell_of(c, ijk);
+    smallest[c] = walk.global_index(ijk[0], ijk[1], ijk[2]);
+  }
+  for (PetscInt c = 0; c < n; ++c) {
+    const PetscInt root = sets.find(c);
+    smallest[root] = std::min(smallest[root], smallest[c]);
+  }
+  Vec labels = nullptr;
+  MLSLS_CALL(DMGetGlobalVector(dm, &labels));
+  for (;;) {
+    PetscScalar* out = nullptr;
+    MLSLS_CALL(VecGetArray(labels, &out));
+    for (PetscInt c = 0; c < n; ++c) out[c] = smallest[sets.find(c)];
+    MLSLS_CALL(VecRestoreArray(labels, &out));
+    int changed = 0;
+    {
+      const LocalCopy ghosts(dm, labels, -1.0);
+      const PetscScalar* label = ghosts.values();
+      for (PetscInt c : boundary) {
+        PetscInt ijk[3];
+        walk.cell_of(c, ijk);
+        const long own = region_at(region, walk.ghosted_index(ijk[0], ijk[1], ijk[2]));
+        const PetscInt root = sets.find(c);
+        walk.neighbours(ijk, [&](PetscInt a, PetscInt b, PetscInt e) {
+          if (walk.is_owned(a, b, e)) return;
+          const PetscInt g = walk.ghosted_index(a, b, e);
+          const double other = PetscRealPart(label[g]);
+          if (region_at(region, g) == own && other >= 0.0 && other < smallest[root]) {
+            smallest[root] = other;
+            changed = 1;
+          }
+        });
+      }
+    }
+    MLSLS_CALL(MPI_Allreduce(MPI_IN_PLACE, &changed, 1, MPI_INT, MPI_MAX, grid.comm()));
+    if (!changed) break;
+  }
+  return labels;
+}
+
+// Sums (key -> value) over ranks; every rank gets the same sorted map. Values travel as
+// doubles: exact for counts, and summed in rank order for volumes.
+template <typename Key, typename Value>
+std::map<Key, Value> sum_over_ranks(MPI_Comm comm, const std::map<Key, Value>& local) {
+  constexpr int kWidth = std::tuple_size<Key>::value + 1;
+  std::vector<double> packed;
+  for (const auto& [key, count] : local) {
+    std::apply([&](auto... part) { (packed.push_back(static_cast<double>(part)), ...); }, key);
+    packed.push_back(static_cast<double>(count));
+  }
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  int mine = static_cast<int>(packed.size());
+  std::vector<int> counts(static_cast<size_t>(size)), offsets(static_cast<size_t>(size), 0);
+  MLSLS_CALL(MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, comm));
+  for (int r = 1; r < size; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
+  std::vector<double> all(static_cast<size_t>(offsets.back() + counts.back()));
+  MLSLS_CALL(MPI_Allgatherv(packed.data(), mine, MPI_DOUBLE, all.data(), counts.data(),
+                            offsets.data(), MPI_DOUBLE, comm));
+  std::map<Key, Value> total;
+  for (size_t at = 0; at + kWidth <= all.size(); at += kWidth) {
+    Key key;
+    size_t part = at;
+    std::apply([&](auto&... field) { ((field = static_cast<std::decay_t<decltype(field)>>(
+                                          all[part++])), ...); },
+               key);
+    if constexpr (std::is_integral_v<Value>)
+      total[key] += std::llround(all[at + kWidth - 1]);
+    else
+      total[key] += all[at + kWidth - 1];
+  }
+  return total;
+}
+
+// What becomes of a component that is not its region's largest.
+struct Fate {
+  int region = 0;       // its region now
+  int into = 0;         // the region it joins, or the new region it becomes
+  bool absorbed = false;
+  long long cells = 0;
+};
+
+}  // namespace
+
+std::string describe(const TopologyEvent& event, const RegionTable& regions) {
+  auto name = [&](int r) {
+    return "region " + std::to_string(r) +
+           (r >= 0 && r < static_cast<int>(regions.size()) ? " (" + regions[r].origin + ")"
+                                                           : std::string());
+  };
+  if (event.kind == TopologyEvent::Kind::absorbed)
+    return name(event.region) + ": a fragment of " + std::to_string(event.cells) +
+           " cells joined " + name(event.into);
+  return name(event.region) + ": split, a piece of " + std::to_string(event.cells) +
+         " cells became " + name(event.into);
+}
+
+TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracking,
+                              RegionTable& regions, Vec chi, RegionalLevelSets& level_sets,
+                              Particles& particles) {
+  TopologyStats stats;
+  const DM dm = grid.cell_dm();
+  const CellWalker walk(grid);
+  const PetscInt n = walk.count();
+  Vec labels = label_components(grid, walk, chi);
+
+  // Size of every component, then the pieces that are not their region's largest.
+  const PetscScalar* label = nullptr;
+  const PetscScalar* chi_read = nullptr;
+  std::map<std::tuple<double, long>, long long> local_sizes;
+  MLSLS_CALL(VecGetArrayRead(labels, &label));
+  MLSLS_CALL(VecGetArrayRead(chi, &chi_read));
+  for (PetscInt c = 0; c < n; ++c)
+    ++local_sizes[{PetscRealPart(label[c]), region_at(chi_read, c)}];
+  MLSLS_CALL(VecRestoreArrayRead(chi, &chi_read));
+  MLSLS_CALL(VecRestoreArrayRead(labels, &label));
+  const auto sizes = sum_over_ranks(grid.comm(), local_sizes);
+  std::map<long, std::pair<double, long long>> largest;  // region -> (label, cells)
+  for (const auto& [key, cells] : sizes) {
+    const auto [id, region] = key;
+    auto it = largest.find(region);
+    if (it == largest.end() || cells > it->second.second) largest[region] = {id, cells};
+  }
+  const double ball = grid.dim() == 2 ? kPi * std::pow(tracking.min_fragment_radius, 2)
+                                      : 4.0 / 3.0 * kPi * std::pow(tracking.min_fragment_radius, 3);
+  std::map<double, Fate> fates;  // label -> fate, pieces only
+  for (const auto& [key, cells] : sizes) {
+    const auto [id, region] = key;
+    if (region < 0 || largest[region].first == id) continue;
+    Fate fate;
+    fate.region = static_cast<int>(region);
+    fate.cells = cells;
+    fate.absorbed = static_cast<double>(cells) < ball;
+    fates[id] = fate;
+  }
+  if (fates.empty()) {
+    MLSLS_CALL(DMRestoreGlobalVector(dm, &labels));
+    return stats;
+  }
+
+  // Absorbed fragments join the region holding most of the cells around them (ties to the
+  // smaller region).
+  {
+    const LocalCopy chi_local(dm, chi, -1.0);
+    MLSLS_CALL(VecGetArrayRead(labels, &label));
+    std::map<std::tuple<double, long>, long long> local_votes;
+    for (PetscInt c = 0; c < n; ++c) {
+      const auto it = fates.find(PetscRealPart(label[c]));
+      if (it == fates.end() || !it->second.absorbed) continue;
+      PetscInt ijk[3];
+      walk.cell_of(c, ijk);
+      walk.neighbours(ijk, [&](PetscInt a, PetscInt b, PetscInt e) {
+        const long other = region_at(chi_local.values(), walk.ghosted_index(a, b, e));
+        if (other >= 0 && other != it->second.region) ++local_votes[{it->first, other}];
+      });
+    }
+    MLSLS_CALL(VecRestoreArrayRead(labels, &label));
+    const auto votes = sum_over_ranks(grid.comm(), local_votes);
+    std::map<double, long long> best;
+    for (const auto& [key, count] : votes) {
+      const auto [id, other] = key;
+      if (count > best[id]) {  // visited in increasing region order: ties keep the smaller
+        best[id] = count;
+        fates[id].into = static_cast<int>(other);
+      }
+    }
+    for (auto& [id, fate] : fates)
+      if (fate.absorbed && best[id] == 0) fate.absorbed = false;  // nothing around: a piece
+  }
+  // The piece each cell lies nearest to, for the slots and particles of split regions: the
+  // labels of a split region's cells, spread to the cells around them, one cell a pass, as
+  // far as the band reaches (r_N + 1 passes). -1 where no split region is near.
+  Vec nearest = nullptr;
+  MLSLS_CALL(DMGetGlobalVector(dm, &nearest));
+  {
+    PetscScalar* out = nullptr;
+    MLSLS_CALL(VecGetArrayRead(labels, &label));
+    MLSLS_CALL(VecGetArrayRead(chi, &chi_read));
+    MLSLS_CALL(VecGetArray(nearest, &out));
+    for (PetscInt c = 0; c < n; ++c) {
+      const long region = region_at(chi_read, c);
+      const bool split = std::any_of(fates.begin(), fates.end(), [&](const auto& f) {
+        return !f.second.absorbed && f.second.region == region;
+      });
+      out[c] = split ? label[c] : -1.0;
+    }
+    MLSLS_CALL(VecRestoreArray(nearest, &out));
+    MLSLS_CALL(VecRestoreArrayRead(chi, &chi_read));
+    MLSLS_CALL(VecRestoreArrayRead(labels, &label));
+  }
+  const bool any_split = std::any_of(fates.begin(), fates.end(),
+                                     [](const auto& f) { return !f.second.absorbed; });
+  const int passes = any_split ? static_cast<int>(std::ceil(tracking.band)) + 1 : 0;
+  for (int pass = 0; pass < passes; ++pass) {
+    std::vector<std::pair<PetscInt, double>> grown;
+    {
+      const LocalCopy ghosts(dm, nearest, -1.0);
+      for (PetscInt c = 0; c < n; ++c) {
+        PetscInt ijk[3];
+        walk.cell_of(c, ijk);
+        if (PetscRealPart(ghosts.values()[walk.ghosted_index(ijk[0], ijk[1], ijk[2])]) >= 0.0)
+          continue;
+        double best = -1.0;
+        walk.neighbours(ijk, [&](PetscInt a, PetscInt b, PetscInt e) {
+          const double other = PetscRealPart(ghosts.values()[walk.ghosted_index(a, b, e)]);
+          if (other >= 0.0 && (best < 0.0 || other < best)) best = other;
+        });
+        if (best >= 0.0) grown.emplace_back(c, best);
+      }
+    }
+    PetscScalar* out = nullptr;
+    MLSLS_CALL(VecGetArray(nearest, &out));
+    for (const auto& [c, value] : grown) out[c] = value;
+    MLSLS_CALL(VecRestoreArray(nearest, &out));
+  }
+  // Pieces large enough become new regions, in label order.
+  const double cell_volume = grid.cell_volume();
+  // Volume of every piece of a split region, as the region table measures volumes
+  // (update_statistics): H(-phi_i) in the cells holding a slot of the region, 1 in its other
+  // cells, each cell counted to the piece nearest to it.
+  std::map<double, long> region_of_label;
+  for (const auto& [key, cells] : sizes) region_of_label[std::get<0>(key)] = std::get<1>(key);
+  std::map<std::tuple<double>, double> local_volumes;
+  if (any_split) {
+    const PetscScalar* near = nullptr;
+    const PetscScalar* slots = nullptr;
+    MLSLS_CALL(VecGetArrayRead(nearest, &near));
+    MLSLS_CALL(VecGetArrayRead(chi, &chi_read));
+    MLSLS_CALL(VecGetArrayRead(level_sets.global(), &slots));
+    for (PetscInt c = 0; c < n; ++c) {
+      const double piece = PetscRealPart(near[c]);
+      if (piece < 0.0) continue;
+      const long region = region_of_label[piece];
+      double phi = 0.0;
+      if (find_regional_phi(&slots[c * kSlotDofs], static_cast<int>(region), &phi))
+        local_volumes[{piece}] += smoothed_heaviside(-phi, 1.5 * grid.h());
+      else if (region_at(chi_read, c) == region)
+        local_volumes[{piece}] += 1.0;
+    }
+    MLSLS_CALL(VecRestoreArrayRead(level_sets.global(), &slots));
+    MLSLS_CALL(VecRestoreArrayRead(chi, &chi_read));
+    MLSLS_CALL(VecRestoreArrayRead(nearest, &near));
+  }
+  const auto piece_volumes = sum_over_ranks(grid.comm(), local_volumes);
+  std::map<long, double> region_volume;
+  for (const auto& [key, volume] : piece_volumes) region_volume[region_of_label[std::get<0>(key)]] += volume;
+  for (auto& [id, fate] : fates) {
+    Region& parent = regions[fate.region];
+    TopologyEvent event;
+    event.region = fate.region;
+    event.cells = fate.cells;
+    if (fate.absorbed) {
+      const double volume = static_cast<double>(fate.cells) * cell_volume;
+      if (parent.target_volume > 0.0) parent.target_volume -= volume;
+      if (regions[fate.into].target_volume > 0.0) regions[fate.into].target_volume += volume;
+      event.kind = TopologyEvent::Kind::absorbed;
+    } else {
+      Region piece = parent;
+      piece.id = static_cast<PetscInt>(regions.size());
+      const auto volume = piece_volumes.find({id});
+      const double share = volume == piece_volumes.end() || !(region_volume[fate.region] > 0.0)
+                               ? 0.0
+                               : volume->second / region_volume[fate.region];
+      piece.target_volume = parent.target_volume * share;
+      parent.target_volume -= piece.target_volume;
+      piece.origin = "split from region " + std::to_string(fate.region);
+      fate.into = static_cast<int>(piece.id);
+      regions.rows().push_back(piece);
+      event.kind = TopologyEvent::Kind::split;
+    }
+    event.into = fate.into;
+    stats.events.push_back(event);
+  }
+
+  // The region a label's cells carry from now on.
+  auto new_region = [&](double id, long region) -> long {
+    const auto it = fates.find(id);
+    if (it == fates.end() || it->second.region != region) return region;
+    return it->second.into;
+  };
+
+  // chi and the slots: absorbed cells take their new region; the slots of a split region
+  // follow the piece nearest to their cell. `moved` keeps the old region of absorbed cells.
+  Vec moved = nullptr;
+  MLSLS_CALL(DMGetGlobalVector(dm, &moved));
+  {
+    PetscScalar* chi_array = nullptr;
+    PetscScalar* moved_array = nullptr;
+    PetscScalar* slots = nullptr;
+    const PetscScalar* near = nullptr;
+    MLSLS_CALL(VecGetArrayRead(labels, &label));
+    MLSLS_CALL(VecGetArrayRead(nearest, &near));
+    MLSLS_CALL(VecGetArray(chi, &chi_array));
+    MLSLS_CALL(VecGetArray(moved, &moved_array));
+    MLSLS_CALL(VecGetArray(level_sets.global(), &slots));
+    for (PetscInt c = 0; c < n; ++c) {
+      const long region = region_at(chi_array, c);
+      const double id = PetscRealPart(label[c]);
+      const auto it = fates.find(id);
+      moved_array[c] = it != fates.end() && it->second.absorbed ? region : -1.0;
+      chi_array[c] = static_cast<double>(new_region(id, region));
+      const double piece = PetscRealPart(near[c]);
+      if (piece < 0.0) continue;
+      double* cell = &slots[c * kSlotDofs];
+      for (int s = 0; s < kMaxSlots; ++s)
+        if (cell[2 * s] != kNoRegion)
+          cell[2 * s] = static_cast<double>(new_region(piece, std::lround(cell[2 * s])));
+    }
+    MLSLS_CALL(VecRestoreArray(level_sets.global(), &slots));
+    MLSLS_CALL(VecRestoreArray(moved, &moved_array));
+    MLSLS_CALL(VecRestoreArray(chi, &chi_array));
+    MLSLS_CALL(VecRestoreArrayRead(nearest, &near));
+    MLSLS_CALL(VecRestoreArrayRead(labels, &label));
+  }
+  level_sets.update_ghosts();
+
+  // Particles: those of a split region follow the piece nearest to their cell; those that
+  // bounded an absorbed fragment go.
+  {
+    const LocalCopy near(dm, nearest, -1.0);
+    const LocalCopy old_region(dm, moved, -1.0);
+    const LocalCopy chi_local(dm, chi, -1.0);
+    std::vector<char> keep(particles.owned, 1);
+    const CellRange& owned = grid.owned();
+    for (size_t p = 0; p < particles.owned; ++p) {
+      PetscInt ijk[3] = {0, 0, 0};
+      for (int d = 0; d < grid.dim(); ++d)
+        ijk[d] = std::clamp(static_cast<PetscInt>(std::floor(
+                                (particles.position[d][p] - grid.lower()[d]) / grid.h())),
+                            owned.begin[d], owned.end[d] - 1);
+      const PetscInt g = walk.ghosted_index(ijk[0], ijk[1], ijk[2]);
+      const long region = particles.region[p];
+      const double piece = PetscRealPart(near.values()[g]);
+      if (piece >= 0.0) particles.region[p] = static_cast<int>(new_region(piece, region));
+      // Around an absorbed fragment (its cells and those next to them): the particles of its
+      // old region, and those of the region that took it which face one of its cells (the
+      // boundary of the hole it left).
+      bool drop = false;
+      auto check = [&](PetscInt a, PetscInt b, PetscInt e) {
+        const PetscInt index = walk.ghosted_index(a, b, e);
+        const long from = region_at(old_region.values(), index);
+        if (drop || from < 0) return;
+        if (region == from) {
+          drop = true;
+          return;
+        }
+        if (region != region_at(chi_local.values(), index)) return;
+        const std::array<double, 3> centre = grid.cell_centre(a, b, e);
+        double facing = 0.0;
+        for (int d = 0; d < grid.dim(); ++d)
+          facing += (centre[d] - particles.position[d][p]) * particles.normal[d][p];
+        drop = facing > 0.0;
+      };
+      check(ijk[0], ijk[1], ijk[2]);
+      walk.neighbours(ijk, check);
+      if (drop) {
+        keep[p] = 0;
+        ++stats.particles_dropped;
+      }
+    }
+    particles.keep_owned_where(keep);
+  }
+  MLSLS_CALL(MPI_Allreduce(MPI_IN_PLACE, &stats.particles_dropped, 1, MPI_LONG_LONG, MPI_SUM,
+                           grid.comm()));
+  MLSLS_CALL(DMRestoreGlobalVector(dm, &moved));
+  MLSLS_CALL(DMRestoreGlobalVector(dm, &nearest));
+  MLSLS_CALL(DMRestoreGlobalVector(dm, &labels));
+  return stats;
+}
+
+}  // namespace mlsls

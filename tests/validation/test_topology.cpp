@@ -1,0 +1,123 @@
+// Topological evolution (paper 4.2.4): a region in two pieces splits into two regions; a
+// piece too small to resolve joins the region around it. The pieces come from a disk with a
+// strip cut out of it (-scene_sphere_cuts), tracked for one step at rest.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mlsls/app/simulation.hpp"
+#include "support/test_support.hpp"
+
+namespace mlsls {
+namespace {
+
+constexpr double kRadius = 0.2, kCentre = 0.5, kH = 1.0 / 64.0;
+
+// Area of the disk (centre kCentre, radius kRadius) between x = a and x = b, a < b.
+double disk_area_between(double a, double b) {
+  // Integral of 2 sqrt(r^2 - u^2) du, u = x - centre, clamped to [-r, r].
+  auto primitive = [](double u) {
+    u = std::clamp(u, -kRadius, kRadius);
+    return u * std::sqrt(kRadius * kRadius - u * u) + kRadius * kRadius * std::asin(u / kRadius);
+  };
+  return primitive(b - kCentre) - primitive(a - kCentre);
+}
+
+struct Step {
+  std::vector<Region> before, after;
+  std::vector<TopologyEvent> events;
+  std::vector<double> chi;
+  // Smallest and largest particle x of each region after the step.
+  std::vector<double> lowest_x, highest_x;
+};
+
+Step one_step(const std::string& options, MPI_Comm comm = PETSC_COMM_WORLD) {
+  const Parameters p = testing::parameters_from(
+      "-grid_cells 64 -scene primitives -scene_spheres 0.5,0.5,0.2 -scene_sphere_phase liquid "
+      "-end_time 1 -max_dt 1e-3 -output_every 0 " +
+          options,
+      comm);
+  Simulation simulation(comm, p);
+  simulation.initialize();
+  Step result;
+  result.before = simulation.regions().rows();
+  simulation.step();
+  result.events = simulation.topology_events();
+  result.after = simulation.regions().rows();
+  const size_t n = result.after.size();
+  result.lowest_x.assign(n, 1e9);
+  result.highest_x.assign(n, -1e9);
+  const Particles& particles = simulation.particles();
+  for (size_t q = 0; q < particles.owned; ++q) {
+    const size_t r = static_cast<size_t>(particles.region[q]);
+    result.lowest_x[r] = std::min(result.lowest_x[r], particles.position[0][q]);
+    result.highest_x[r] = std::max(result.highest_x[r], particles.position[0][q]);
+  }
+  MPI_Allreduce(MPI_IN_PLACE, result.lowest_x.data(), static_cast<int>(n), MPI_DOUBLE, MPI_MIN,
+                comm);
+  MPI_Allreduce(MPI_IN_PLACE, result.highest_x.data(), static_cast<int>(n), MPI_DOUBLE, MPI_MAX,
+                comm);
+  result.chi = testing::gather_natural(simulation.grid().cell_dm(), simulation.chi());
+  return result;
+}
+
+TEST(Topology, RegionInTwoPiecesSplitsIntoTwoRegions) {
+  // Strip 0.40 < x < 0.50 cut out: a left piece (x < 0.4) and a larger right one (x > 0.5).
+  const std::string options = "-scene_sphere_cuts 0.4,0,0.5,1 -output_dir ";
+  const Step parallel = one_step(options + testing::scratch_directory("split"));
+  ASSERT_EQ(parallel.before.size(), 2u);
+  ASSERT_EQ(parallel.after.size(), 3u);
+  ASSERT_EQ(parallel.events.size(), 1u);
+  const TopologyEvent& event = parallel.events[0];
+  EXPECT_EQ(event.kind, TopologyEvent::Kind::split);
+  EXPECT_EQ(event.region, 1);
+  EXPECT_EQ(event.into, 2);
+  const Region& kept = parallel.after[1];
+  const Region& piece = parallel.after[2];
+  EXPECT_EQ(piece.phase, Phase::liquid);
+  EXPECT_EQ(piece.density, kept.density);
+  // The larger piece keeps the region; the targets share the old one by cell counts, which
+  // the exact areas match to within the staircase of the cut (a cell column, h / width).
+  const double left = disk_area_between(0.0, 0.4), right = disk_area_between(0.5, 1.0);
+  EXPECT_NEAR(kept.target_volume + piece.target_volume, parallel.before[1].target_volume,
+              1e-12 * parallel.before[1].target_volume);
+  EXPECT_NEAR(piece.target_volume / (kept.target_volume + piece.target_volume),
+              left / (left + right), 0.02);
+  // Particles follow their piece: the left one's stay left of the cut, the right one's right.
+  EXPECT_LT(parallel.highest_x[2], 0.4 + kH);
+  EXPECT_GT(parallel.lowest_x[1], 0.5 - kH);
+  EXPECT_LT(parallel.lowest_x[2], 0.3 + kH);  // the piece kept its whole boundary
+  // The same split on one rank.
+  const std::string serial_dir = testing::scratch_directory("split_serial");  // collective
+  if (testing::rank() == 0) {
+    const Step serial = one_step(options + serial_dir, PETSC_COMM_SELF);
+    EXPECT_EQ(serial.chi, parallel.chi);
+    ASSERT_EQ(serial.after.size(), 3u);
+    EXPECT_NEAR(serial.after[2].target_volume, piece.target_volume, 1e-12 * piece.target_volume);
+  }
+}
+
+TEST(Topology, PieceTooSmallToResolveJoinsItsSurroundings) {
+  // Strip 0.33 < x < 0.37 cut out: the left cap (x < 0.33, 1.9 cells wide, 17.5 cells)
+  // lies below a fragment radius of 3 cells (28 cells) and joins the ambient region.
+  const Step run = one_step(
+      "-scene_sphere_cuts 0.33,0,0.37,1 -tracking_min_fragment_radius 3 -output_dir " +
+      testing::scratch_directory("fragment"));
+  ASSERT_EQ(run.after.size(), 2u);
+  ASSERT_EQ(run.events.size(), 1u);
+  EXPECT_EQ(run.events[0].kind, TopologyEvent::Kind::absorbed);
+  EXPECT_EQ(run.events[0].region, 1);
+  EXPECT_EQ(run.events[0].into, 0);
+  const double cap = disk_area_between(0.0, 0.33);
+  const double cells = static_cast<double>(run.events[0].cells);
+  EXPECT_NEAR(cells * kH * kH, cap, 0.5 * cap);  // a staircase of a few cells
+  // The cap's volume moved between the two targets; its particles are gone.
+  EXPECT_NEAR(run.after[1].target_volume, run.before[1].target_volume - cells * kH * kH,
+              1e-12);
+  EXPECT_NEAR(run.after[0].target_volume + run.after[1].target_volume,
+              run.before[0].target_volume + run.before[1].target_volume, 1e-12);
+  EXPECT_GT(run.lowest_x[1], 0.37 - kH);
+}
+
+}  // namespace
+}  // namespace mlsls
