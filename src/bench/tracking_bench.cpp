@@ -173,12 +173,21 @@ void run_case(const CaseRun& run, int ranks, std::FILE* out, Row& row) {
   }
   simulation.write_output();  // the last step's, which refreshes the region table
   const std::vector<Region>& final_rows = simulation.regions().rows();
+  // Each scene region's volume now: its own and that of the pieces split from it (paper
+  // 4.2.4), wherever they went.
+  std::vector<double> descendants(initial.size(), 0.0);
+  for (size_t r = 0; r < final_rows.size(); ++r) {
+    PetscInt ancestor = static_cast<PetscInt>(r);
+    while (final_rows[ancestor].parent >= 0) ancestor = final_rows[ancestor].parent;
+    if (static_cast<size_t>(ancestor) < descendants.size())
+      descendants[ancestor] += final_rows[r].volume;
+  }
   double initial_volume = 0.0, final_volume = 0.0, worst_region_change = 0.0;
-  for (size_t r = 1; r < final_rows.size() && r < initial.size(); ++r) {
+  for (size_t r = 1; r < initial.size(); ++r) {
     initial_volume += initial[r].volume;
-    final_volume += final_rows[r].volume;
+    final_volume += descendants[r];
     worst_region_change =
-        std::max(worst_region_change, std::fabs(final_rows[r].volume / initial[r].volume - 1.0));
+        std::max(worst_region_change, std::fabs(descendants[r] / initial[r].volume - 1.0));
   }
   const double difference = total_symmetric_difference(simulation, p, scene, simulation.time());
   const double sharp_change = total_sharp_volume(simulation, p, scene) / sharp_t0 - 1.0;

@@ -90,7 +90,7 @@ std::vector<double> RegionTable::pack() const {
                                              row.velocity[1],
                                              row.velocity[2],
                                              row.divergence_control,
-                                             0.0};
+                                             static_cast<double>(row.parent)};
     values.insert(values.end(), fields, fields + kFieldsPerRegion);
   }
   return values;
@@ -112,8 +112,8 @@ void RegionTable::unpack(const std::vector<double>& values) {
     row.centroid = {f[5], f[6], f[7]};
     row.velocity = {f[8], f[9], f[10]};
     row.divergence_control = f[11];
-    row.area = f[12];
-    row.origin = "checkpoint";
+    row.parent = static_cast<PetscInt>(std::lround(f[12]));
+    row.origin = row.parent >= 0 ? "split from region " + std::to_string(row.parent) : "checkpoint";
   }
 }
 

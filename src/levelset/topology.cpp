@@ -28,6 +28,11 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// Cell faces two liquid regions must share before they merge: a neck a cell wide that
+// flickers between touching and not would otherwise split and merge the region every step
+// (the single vortex's tail did, 48 times).
+constexpr long long kMergeContactFaces = 3;
+
 // Owned cells of this rank with their ghosted neighbourhood.
 class CellWalker {
  public:
@@ -209,8 +214,126 @@ struct Fate {
   int region = 0;       // its region now
   int into = 0;         // the region it joins, or the new region it becomes
   bool absorbed = false;
+  bool unbound = false;  // no particles bound it
   long long cells = 0;
 };
+
+// Merging (paper 4.2.4): liquid regions whose cells share kMergeContactFaces faces become the
+// smallest-index region of their group. phi_ij = min(phi_i, phi_j) in the slots; the particles
+// on the boundary between them (their region's outer side, 0.75 h along the normal, lies in
+// the other; the paper's r_MRG = 0.75 h) go.
+void merge_touching_liquids(const Grid& grid, const CellWalker& walk, RegionTable& regions,
+                            Vec chi, RegionalLevelSets& level_sets, Particles& particles,
+                            TopologyStats& stats) {
+  const DM dm = grid.cell_dm();
+  const PetscInt n = walk.count();
+  auto liquid = [&](long r) {
+    return r >= 0 && r < static_cast<long>(regions.size()) && regions[r].phase == Phase::liquid;
+  };
+  std::map<std::tuple<long, long>, long long> local_pairs;
+  {
+    const LocalCopy chi_local(dm, chi, -1.0);
+    for (PetscInt c = 0; c < n; ++c) {
+      PetscInt ijk[3];
+      walk.cell_of(c, ijk);
+      const long own = region_at(chi_local.values(), walk.ghosted_index(ijk[0], ijk[1], ijk[2]));
+      if (!liquid(own)) continue;
+      // Faces only, each pair once (the +x, +y, +z neighbour).
+      for (int d = 0; d < grid.dim(); ++d) {
+        PetscInt next[3] = {ijk[0], ijk[1], ijk[2]};
+        ++next[d];
+        if (next[d] >= grid.cells()[d]) continue;
+        const long other = region_at(chi_local.values(), walk.ghosted_index(next[0], next[1], next[2]));
+        if (other != own && liquid(other))
+          ++local_pairs[{std::min(own, other), std::max(own, other)}];
+      }
+    }
+  }
+  const auto pairs = sum_over_ranks(grid.comm(), local_pairs);
+  std::vector<long> root(regions.size());
+  std::iota(root.begin(), root.end(), 0L);
+  auto find = [&](long r) {
+    while (root[r] != r) r = root[r] = root[root[r]];
+    return r;
+  };
+  bool any = false;
+  for (const auto& [pair, count] : pairs) {
+    if (count < kMergeContactFaces) continue;
+    any = true;
+    const long a = find(std::get<0>(pair)), b = find(std::get<1>(pair));
+    if (a != b) root[std::max(a, b)] = std::min(a, b);
+  }
+  if (!any) return;
+  std::vector<char> merging(regions.size(), 0);
+  for (size_t r = 0; r < regions.size(); ++r) {
+    const long group = find(static_cast<long>(r));
+    if (group != static_cast<long>(r)) merging[r] = merging[group] = 1;
+  }
+  // Particles on the boundary between two regions of a group, from the chi before merging.
+  {
+    const LocalCopy chi_local(dm, chi, -1.0);
+    const ArrayBox box = ghosted_box(dm, grid.dim());
+    const double h = grid.h();
+    std::vector<char> keep(particles.owned, 1);
+    for (size_t p = 0; p < particles.owned; ++p) {
+      const long region = particles.region[p];
+      if (region < 0 || !merging[region]) continue;
+      PetscInt ijk[3] = {0, 0, 0};
+      bool inside = true;
+      for (int d = 0; d < grid.dim(); ++d) {
+        const double x = particles.position[d][p] + 0.75 * h * particles.normal[d][p];
+        ijk[d] = static_cast<PetscInt>(std::floor((x - grid.lower()[d]) / h));
+        inside = inside && ijk[d] >= box.start[d] && ijk[d] < box.start[d] + box.size[d] &&
+                 ijk[d] >= 0 && ijk[d] < grid.cells()[d];
+      }
+      if (!inside) continue;
+      const long outer = region_at(chi_local.values(), box.index(ijk[0], ijk[1], ijk[2]));
+      if (outer >= 0 && outer != region && find(outer) == find(region)) {
+        keep[p] = 0;
+        ++stats.particles_dropped;
+      }
+    }
+    particles.keep_owned_where(keep);
+    for (size_t p = 0; p < particles.owned; ++p)
+      if (particles.region[p] >= 0) particles.region[p] = static_cast<int>(find(particles.region[p]));
+  }
+  // chi, and the slots: a region's slot takes its group's index, the smaller phi kept.
+  {
+    PetscScalar* chi_array = nullptr;
+    PetscScalar* slots = nullptr;
+    MLSLS_CALL(VecGetArray(chi, &chi_array));
+    MLSLS_CALL(VecGetArray(level_sets.global(), &slots));
+    for (PetscInt c = 0; c < n; ++c) {
+      const long own = region_at(chi_array, c);
+      if (own >= 0) chi_array[c] = static_cast<double>(find(own));
+      double* cell = &slots[c * kSlotDofs];
+      double kept[kSlotDofs];
+      clear_slots(kept);
+      for (int s = 0; s < kMaxSlots; ++s) {  // ascending phi: the first of a group is the min
+        if (cell[2 * s] == kNoRegion) continue;
+        const long group = find(std::lround(cell[2 * s]));
+        double existing = 0.0;
+        if (!find_regional_phi(kept, static_cast<int>(group), &existing))
+          insert_slot(kept, kMaxSlots, static_cast<int>(group), cell[2 * s + 1]);
+      }
+      std::copy(kept, kept + kSlotDofs, cell);
+    }
+    MLSLS_CALL(VecRestoreArray(level_sets.global(), &slots));
+    MLSLS_CALL(VecRestoreArray(chi, &chi_array));
+  }
+  level_sets.update_ghosts();
+  for (size_t r = 0; r < regions.size(); ++r) {
+    const long group = find(static_cast<long>(r));
+    if (group == static_cast<long>(r)) continue;
+    regions[group].target_volume += regions[r].target_volume;
+    regions[r].target_volume = 0.0;
+    TopologyEvent event;
+    event.kind = TopologyEvent::Kind::merged;
+    event.region = static_cast<int>(r);
+    event.into = static_cast<int>(group);
+    stats.events.push_back(event);
+  }
+}
 
 }  // namespace
 
@@ -221,8 +344,10 @@ std::string describe(const TopologyEvent& event, const RegionTable& regions) {
                                                            : std::string());
   };
   if (event.kind == TopologyEvent::Kind::absorbed)
-    return name(event.region) + ": a fragment of " + std::to_string(event.cells) +
-           " cells joined " + name(event.into);
+    return name(event.region) + ": " + (event.unbound ? "a piece no particles bound, " : "a fragment of ") +
+           std::to_string(event.cells) + " cells, joined " + name(event.into);
+  if (event.kind == TopologyEvent::Kind::merged)
+    return name(event.region) + ": touched " + name(event.into) + " of the same liquid and merged into it";
   return name(event.region) + ": split, a piece of " + std::to_string(event.cells) +
          " cells became " + name(event.into);
 }
@@ -234,6 +359,7 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
   const DM dm = grid.cell_dm();
   const CellWalker walk(grid);
   const PetscInt n = walk.count();
+  merge_touching_liquids(grid, walk, regions, chi, level_sets, particles, stats);
   Vec labels = label_components(grid, walk, chi);
 
   // Size of every component, then the pieces that are not their region's largest.
@@ -247,9 +373,46 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
   MLSLS_CALL(VecRestoreArrayRead(chi, &chi_read));
   MLSLS_CALL(VecRestoreArrayRead(labels, &label));
   const auto sizes = sum_over_ranks(grid.comm(), local_sizes);
+  // A piece whose boundary its own particles do not bound (fewer than half of its cells next
+  // to another region hold a slot of its region) is stale: cells outside every band keep
+  // their region, so a patch whose particles were all dropped (a filament thinner than a
+  // cell) would stay forever. It joins the region around it.
+  std::map<std::tuple<double, int>, long long> local_bounds;  // (label, 0: boundary, 1: bound)
+  {
+    const LocalCopy chi_local(dm, chi, -1.0);
+    const PetscScalar* slots = nullptr;
+    MLSLS_CALL(VecGetArrayRead(labels, &label));
+    MLSLS_CALL(VecGetArrayRead(level_sets.global(), &slots));
+    for (PetscInt c = 0; c < n; ++c) {
+      PetscInt ijk[3];
+      walk.cell_of(c, ijk);
+      const long own = region_at(chi_local.values(), walk.ghosted_index(ijk[0], ijk[1], ijk[2]));
+      bool boundary = false;
+      walk.neighbours(ijk, [&](PetscInt a, PetscInt b, PetscInt e) {
+        boundary = boundary || region_at(chi_local.values(), walk.ghosted_index(a, b, e)) != own;
+      });
+      if (!boundary || own < 0) continue;
+      const double id = PetscRealPart(label[c]);
+      ++local_bounds[{id, 0}];
+      double phi = 0.0;
+      if (find_regional_phi(&slots[c * kSlotDofs], static_cast<int>(own), &phi))
+        ++local_bounds[{id, 1}];
+    }
+    MLSLS_CALL(VecRestoreArrayRead(level_sets.global(), &slots));
+    MLSLS_CALL(VecRestoreArrayRead(labels, &label));
+  }
+  const auto bounds = sum_over_ranks(grid.comm(), local_bounds);
+  auto unbound = [&](double id) {
+    const auto boundary = bounds.find({id, 0});
+    if (boundary == bounds.end()) return false;
+    const auto bound = bounds.find({id, 1});
+    return 2 * (bound == bounds.end() ? 0 : bound->second) < boundary->second;
+  };
+  // Each region keeps its largest bound piece.
   std::map<long, std::pair<double, long long>> largest;  // region -> (label, cells)
   for (const auto& [key, cells] : sizes) {
     const auto [id, region] = key;
+    if (unbound(id)) continue;
     auto it = largest.find(region);
     if (it == largest.end() || cells > it->second.second) largest[region] = {id, cells};
   }
@@ -258,11 +421,14 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
   std::map<double, Fate> fates;  // label -> fate, pieces only
   for (const auto& [key, cells] : sizes) {
     const auto [id, region] = key;
-    if (region < 0 || largest[region].first == id) continue;
+    if (region < 0) continue;
+    const auto kept = largest.find(region);
+    if (kept != largest.end() && kept->second.first == id) continue;
     Fate fate;
     fate.region = static_cast<int>(region);
     fate.cells = cells;
-    fate.absorbed = static_cast<double>(cells) < ball;
+    fate.unbound = unbound(id);
+    fate.absorbed = fate.unbound || static_cast<double>(cells) < ball;
     fates[id] = fate;
   }
   if (fates.empty()) {
@@ -346,7 +512,6 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
     MLSLS_CALL(VecRestoreArray(nearest, &out));
   }
   // Pieces large enough become new regions, in label order.
-  const double cell_volume = grid.cell_volume();
   // Volume of every piece of a split region, as the region table measures volumes
   // (update_statistics): H(-phi_i) in the cells holding a slot of the region, 1 in its other
   // cells, each cell counted to the piece nearest to it.
@@ -382,10 +547,15 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
     event.region = fate.region;
     event.cells = fate.cells;
     if (fate.absorbed) {
-      const double volume = static_cast<double>(fate.cells) * cell_volume;
-      if (parent.target_volume > 0.0) parent.target_volume -= volume;
-      if (regions[fate.into].target_volume > 0.0) regions[fate.into].target_volume += volume;
+      // The targets stay: a region's volume is conserved through a numerical loss of a
+      // fragment (divergence control restores it). Only a region that is gone altogether
+      // (its last piece was stale) hands its target back to the region it split from.
+      if (largest.count(fate.region) == 0 && parent.parent >= 0 && parent.target_volume > 0.0) {
+        regions[parent.parent].target_volume += parent.target_volume;
+        parent.target_volume = 0.0;
+      }
       event.kind = TopologyEvent::Kind::absorbed;
+      event.unbound = fate.unbound;
     } else {
       Region piece = parent;
       piece.id = static_cast<PetscInt>(regions.size());
@@ -396,6 +566,7 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
       piece.target_volume = parent.target_volume * share;
       parent.target_volume -= piece.target_volume;
       piece.origin = "split from region " + std::to_string(fate.region);
+      piece.parent = fate.region;
       fate.into = static_cast<int>(piece.id);
       regions.rows().push_back(piece);
       event.kind = TopologyEvent::Kind::split;

@@ -111,12 +111,31 @@ TEST(Topology, PieceTooSmallToResolveJoinsItsSurroundings) {
   const double cap = disk_area_between(0.0, 0.33);
   const double cells = static_cast<double>(run.events[0].cells);
   EXPECT_NEAR(cells * kH * kH, cap, 0.5 * cap);  // a staircase of a few cells
-  // The cap's volume moved between the two targets; its particles are gone.
-  EXPECT_NEAR(run.after[1].target_volume, run.before[1].target_volume - cells * kH * kH,
-              1e-12);
-  EXPECT_NEAR(run.after[0].target_volume + run.after[1].target_volume,
-              run.before[0].target_volume + run.before[1].target_volume, 1e-12);
+  // The targets stay (each region's volume is conserved); the cap's particles are gone.
+  EXPECT_EQ(run.after[1].target_volume, run.before[1].target_volume);
+  EXPECT_EQ(run.after[0].target_volume, run.before[0].target_volume);
   EXPECT_GT(run.lowest_x[1], 0.37 - kH);
+}
+
+TEST(Topology, TouchingLiquidRegionsMerge) {
+  // Two liquid disks r 0.16 a thousandth apart: their cells meet across six faces.
+  const Step run = one_step(
+      "-scene_spheres 0.3395,0.5,0.16,0.6605,0.5,0.16 -output_dir " +
+      testing::scratch_directory("merge"));
+  ASSERT_EQ(run.before.size(), 3u);
+  ASSERT_EQ(run.events.size(), 1u);
+  EXPECT_EQ(run.events[0].kind, TopologyEvent::Kind::merged);
+  EXPECT_EQ(run.events[0].region, 2);
+  EXPECT_EQ(run.events[0].into, 1);
+  EXPECT_NEAR(run.after[1].target_volume,
+              run.before[1].target_volume + run.before[2].target_volume,
+              1e-12 * run.before[1].target_volume);
+  EXPECT_EQ(run.after[2].target_volume, 0.0);
+  for (double region : run.chi) EXPECT_NE(region, 2.0);
+  EXPECT_GT(run.lowest_x[2], run.highest_x[2]);  // region 2 has no particles left
+  // Region 1's particles span both disks.
+  EXPECT_LT(run.lowest_x[1], 0.1795 + kH);
+  EXPECT_GT(run.highest_x[1], 0.8205 - kH);
 }
 
 }  // namespace

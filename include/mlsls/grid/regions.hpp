@@ -30,6 +30,7 @@ struct Region {
   long long cells = 0;                         // cells with chi = id
   double area = 0.0;   // m^2 (2D: m); length/area of the extracted surface, 0 without tracking
   std::string origin;  // what created it, e.g. "sphere 3" or "ambient"
+  PetscInt parent = -1;  // the region it split from (paper 4.2.4); -1 for the scene's own
 };
 
 class RegionTable {

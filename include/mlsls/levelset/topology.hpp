@@ -6,9 +6,13 @@
 //   - Fragments too small to resolve (equivalent radius below -tracking_min_fragment_radius
 //     cells; a ball that small is narrower than the MLS fits, and its curvature, of order
 //     1/h, drives spurious pressure spikes) join the region around them instead, with their
-//     particles and those of the surrounding region's boundary next to them dropped, and the
-//     volume moved between the two regions' targets.
-// Merging (two touching liquid regions becoming one) is not implemented yet.
+//     particles and those of the surrounding region's boundary next to them dropped. Target
+//     volumes stay: divergence control conserves each region's volume through the loss.
+//   - A piece that its own particles no longer bound (they were dropped, as on a filament
+//     thinner than a cell, while the cells beyond every band kept their region) joins the
+//     region around it too, whatever its size.
+//   - Merging: liquid regions whose cells touch become one, the smallest index of the group
+//     (gas regions never merge: the film between two bubbles stays).
 #pragma once
 
 #include <petscvec.h>
@@ -25,15 +29,16 @@
 namespace mlsls {
 
 struct TopologyEvent {
-  enum class Kind { split, absorbed } kind = Kind::split;
-  int region = 0;         // the region that lost the piece
-  int into = 0;           // split: the new region; absorbed: the region that took the cells
-  long long cells = 0;    // cells of the piece
+  enum class Kind { split, absorbed, merged } kind = Kind::split;
+  int region = 0;         // the region that lost the piece (merged: the region merged away)
+  int into = 0;           // split: the new region; absorbed, merged: the region that took it
+  long long cells = 0;    // cells of the piece (0 for merged)
+  bool unbound = false;   // absorbed: the piece's own particles no longer bound it
 };
 
 struct TopologyStats {
   std::vector<TopologyEvent> events;  // identical on all ranks, in component order
-  long long particles_dropped = 0;    // by absorbed fragments, all ranks
+  long long particles_dropped = 0;    // by merges and absorbed fragments, all ranks
 };
 
 // Collective; the result does not depend on the rank count. chi, the slots of `level_sets`
