@@ -225,8 +225,9 @@ void Simulation::track_interfaces() {
                              static_cast<int>(t.settle_passes));
   // 4.2.4: regions in several pieces split; pieces too small to resolve join their
   // surroundings.
-  topology_events_ =
-      evolve_topology(*grid_, t, regions_, chi_, *level_sets_, particles_).events;
+  const TopologyStats topology = evolve_topology(*grid_, t, regions_, chi_, *level_sets_, particles_);
+  topology_events_ = topology.events;
+
   for (const TopologyEvent& event : topology_events_)
     PetscPrintf(comm_, "  step %lld topology: %s\n", static_cast<long long>(step_ + 1),
                 describe(event, regions_).c_str());
@@ -237,9 +238,9 @@ void Simulation::track_interfaces() {
     PetscPrintf(
         comm_,
         "  tracking: band %lld  overlap %lld  vacuum %lld  fallback %lld  beyond_edge %lld  "
-        "reseeded %lld  removed %lld  lost %lld  disagreeing %lld  subcell %lld\n",
+        "reseeded %lld  removed %lld  lost %lld  disagreeing %lld  subcell %lld  unbound %lld\n",
         s.band_cells, s.overlap_cells, s.vacuum_cells, s.fallback_fits, s.beyond_edge,
-        s.reseeded_cells, s.removed, s.lost, s.disagreeing, s.subcell);
+        s.reseeded_cells, s.removed, s.lost, s.disagreeing, s.subcell, topology.unbound_cells);
   }
 }
 

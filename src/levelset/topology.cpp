@@ -335,6 +335,131 @@ void merge_touching_liquids(const Grid& grid, const CellWalker& walk, RegionTabl
   }
 }
 
+// Cells of a region that its particles no longer bound (grid_to_particles drops the particles
+// of a filament thinner than a cell, while cells beyond every band keep their region): a cell
+// of region r touching another region holds a slot of r wherever r's particles are near, so
+// one without is stale, and so are the cells of r without a slot of r within r_N + 1 steps of
+// it through such cells (a dropped band is at most that deep). Stale cells then take, from
+// the outside in, the other region most of their settled neighbours hold (ties to the
+// smaller) unless that region's own phi puts the cell outside it, else they stay: a gap in
+// a live band stays as it is, a dead filament's cells go to the region around them. No
+// particle is touched: r has none near a cell without a slot of r.
+long long dissolve_unbound_cells(const Grid& grid, const CellWalker& walk,
+                                 const TrackingParameters& tracking, Vec chi,
+                                 RegionalLevelSets& level_sets) {
+  const DM dm = grid.cell_dm();
+  const PetscInt n = walk.count();
+  std::vector<char> unbound(static_cast<size_t>(n), 0);
+  Vec stale = nullptr;  // the cell's region while stale, -1 otherwise
+  MLSLS_CALL(DMGetGlobalVector(dm, &stale));
+  {
+    const LocalCopy chi_local(dm, chi, -1.0);
+    const PetscScalar* slots = nullptr;
+    PetscScalar* out = nullptr;
+    MLSLS_CALL(VecGetArrayRead(level_sets.global(), &slots));
+    MLSLS_CALL(VecGetArray(stale, &out));
+    for (PetscInt c = 0; c < n; ++c) {
+      PetscInt ijk[3];
+      walk.cell_of(c, ijk);
+      const long own = region_at(chi_local.values(), walk.ghosted_index(ijk[0], ijk[1], ijk[2]));
+      double phi = 0.0;
+      unbound[c] =
+          own >= 0 && !find_regional_phi(&slots[c * kSlotDofs], static_cast<int>(own), &phi);
+      bool boundary = false;
+      walk.neighbours(ijk, [&](PetscInt a, PetscInt b, PetscInt e) {
+        boundary = boundary || region_at(chi_local.values(), walk.ghosted_index(a, b, e)) != own;
+      });
+      out[c] = unbound[c] && boundary ? static_cast<double>(own) : -1.0;
+    }
+    MLSLS_CALL(VecRestoreArray(stale, &out));
+    MLSLS_CALL(VecRestoreArrayRead(level_sets.global(), &slots));
+  }
+  // Spread through the unbound cells of the same region, r_N + 1 steps at most.
+  const int depth = static_cast<int>(std::ceil(tracking.band)) + 1;
+  for (int step = 0; step < depth; ++step) {
+    std::vector<std::pair<PetscInt, double>> grown;
+    {
+      const LocalCopy ghosts(dm, stale, -1.0);
+      const LocalCopy chi_local(dm, chi, -1.0);
+      for (PetscInt c = 0; c < n; ++c) {
+        if (!unbound[c]) continue;
+        PetscInt ijk[3];
+        walk.cell_of(c, ijk);
+        const PetscInt at = walk.ghosted_index(ijk[0], ijk[1], ijk[2]);
+        if (region_at(ghosts.values(), at) >= 0) continue;
+        const long own = region_at(chi_local.values(), at);
+        bool reached = false;
+        walk.neighbours(ijk, [&](PetscInt a, PetscInt b, PetscInt e) {
+          reached = reached || region_at(ghosts.values(), walk.ghosted_index(a, b, e)) == own;
+        });
+        if (reached) grown.emplace_back(c, static_cast<double>(own));
+      }
+    }
+    int changed = grown.empty() ? 0 : 1;
+    MLSLS_CALL(MPI_Allreduce(MPI_IN_PLACE, &changed, 1, MPI_INT, MPI_MAX, grid.comm()));
+    if (!changed) break;
+    PetscScalar* out = nullptr;
+    MLSLS_CALL(VecGetArray(stale, &out));
+    for (const auto& [c, region] : grown) out[c] = region;
+    MLSLS_CALL(VecRestoreArray(stale, &out));
+  }
+  // Peel: each round, stale cells next to settled ones take their majority.
+  long long changed_cells = 0;
+  const PetscScalar* slots = nullptr;
+  MLSLS_CALL(VecGetArrayRead(level_sets.global(), &slots));
+  for (;;) {
+    std::vector<std::pair<PetscInt, double>> settled;
+    {
+      const LocalCopy ghosts(dm, stale, -1.0);
+      const LocalCopy chi_local(dm, chi, -1.0);
+      for (PetscInt c = 0; c < n; ++c) {
+        PetscInt ijk[3];
+        walk.cell_of(c, ijk);
+        const PetscInt at = walk.ghosted_index(ijk[0], ijk[1], ijk[2]);
+        const long own = region_at(ghosts.values(), at);
+        if (own < 0) continue;
+        std::map<long, int> votes;
+        walk.neighbours(ijk, [&](PetscInt a, PetscInt b, PetscInt e) {
+          const PetscInt g = walk.ghosted_index(a, b, e);
+          const long other = region_at(chi_local.values(), g);
+          if (other >= 0 && region_at(ghosts.values(), g) < 0) ++votes[other];
+        });
+        // Another region only where its own level set does not put the cell outside it.
+        long best = -1;
+        int most = 0;
+        for (const auto& [region, count] : votes) {
+          double phi = 0.0;
+          if (region == own ||
+              (find_regional_phi(&slots[c * kSlotDofs], static_cast<int>(region), &phi) &&
+               phi > 0.0))
+            continue;
+          if (count > most) best = region, most = count;
+        }
+        if (best < 0 && votes.count(own)) best = own;
+        if (best >= 0) settled.emplace_back(c, static_cast<double>(best));
+      }
+    }
+    long long count = static_cast<long long>(settled.size());
+    MLSLS_CALL(MPI_Allreduce(MPI_IN_PLACE, &count, 1, MPI_LONG_LONG, MPI_SUM, grid.comm()));
+    if (count == 0) break;
+    PetscScalar* chi_array = nullptr;
+    PetscScalar* out = nullptr;
+    MLSLS_CALL(VecGetArray(chi, &chi_array));
+    MLSLS_CALL(VecGetArray(stale, &out));
+    for (const auto& [c, region] : settled) {
+      if (PetscRealPart(chi_array[c]) != region) ++changed_cells;
+      chi_array[c] = region;
+      out[c] = -1.0;
+    }
+    MLSLS_CALL(VecRestoreArray(stale, &out));
+    MLSLS_CALL(VecRestoreArray(chi, &chi_array));
+  }
+  MLSLS_CALL(VecRestoreArrayRead(level_sets.global(), &slots));
+  MLSLS_CALL(DMRestoreGlobalVector(dm, &stale));
+  MLSLS_CALL(MPI_Allreduce(MPI_IN_PLACE, &changed_cells, 1, MPI_LONG_LONG, MPI_SUM, grid.comm()));
+  return changed_cells;
+}
+
 }  // namespace
 
 std::string describe(const TopologyEvent& event, const RegionTable& regions) {
@@ -360,6 +485,7 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
   const CellWalker walk(grid);
   const PetscInt n = walk.count();
   merge_touching_liquids(grid, walk, regions, chi, level_sets, particles, stats);
+  stats.unbound_cells = dissolve_unbound_cells(grid, walk, tracking, chi, level_sets);
   Vec labels = label_components(grid, walk, chi);
 
   // Size of every component, then the pieces that are not their region's largest.

@@ -38,7 +38,8 @@ struct TopologyEvent {
 
 struct TopologyStats {
   std::vector<TopologyEvent> events;  // identical on all ranks, in component order
-  long long particles_dropped = 0;    // by merges and absorbed fragments, all ranks
+  long long particles_dropped = 0;    // by merges, stale cells and absorbed fragments
+  long long unbound_cells = 0;        // stale cells that took the region around them
 };
 
 // Collective; the result does not depend on the rank count. chi, the slots of `level_sets`
