@@ -23,10 +23,15 @@ namespace {
 // is taken (60 degrees; convex corners give at most 45).
 constexpr double kSideCosine = 0.5;
 
+// A cell joins a region new to it only with one of that region's particles within this many
+// cells of its centre (see particles_to_grid).
+constexpr double kJoinReach = 1.5;
+
 // Algorithm 1 for every owned band cell of one region; slots updated in place.
 template <int Dim>
 void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionSurfaces& surfaces,
-                    int region, PetscScalar* slots, Particles& particles, TrackingStats& stats) {
+                    int region, PetscScalar* slots, std::vector<int>& near_regions,
+                    Particles& particles, TrackingStats& stats) {
   const Particles& sorted = surfaces.sorted();
   const size_t begin = surfaces.begin(region), end = surfaces.end(region);
   const double h = grid.h();
@@ -116,6 +121,18 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
     const PetscInt local =
         ((k - owned.begin[2]) * ny + (j - owned.begin[1])) * nx + (i - owned.begin[0]);
     insert_slot(&slots[local * kSlotDofs], slot_count, region, sample.signed_distance);
+    // Whether one of the region's particles lies within a cell and a half of the centre.
+    double d2 = 0.0;
+    for (int d = 0; d < Dim; ++d) {
+      const double delta = x[d] - sorted.position[d][begin + sample.closest_particle];
+      d2 += delta * delta;
+    }
+    if (d2 <= kJoinReach * kJoinReach * h * h)
+      for (int s = 0; s < kMaxSlots; ++s)
+        if (near_regions[local * kMaxSlots + s] < 0) {
+          near_regions[local * kMaxSlots + s] = region;
+          break;
+        }
   }
 }
 
@@ -271,12 +288,13 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
   MLSLS_CALL(VecGetArray(level_sets.global(), &slots));
   const PetscInt cells = grid.owned().count();
   for (PetscInt c = 0; c < cells; ++c) clear_slots(&slots[c * kSlotDofs]);
+  std::vector<int> near_regions(static_cast<size_t>(cells) * kMaxSlots, -1);
   for (int region = 0; region < region_count; ++region) {
     if (!surfaces.has_particles(region)) continue;
     if (grid.dim() == 2)
-      region_to_grid<2>(grid, t, surfaces, region, slots, particles, stats);
+      region_to_grid<2>(grid, t, surfaces, region, slots, near_regions, particles, stats);
     else
-      region_to_grid<3>(grid, t, surfaces, region, slots, particles, stats);
+      region_to_grid<3>(grid, t, surfaces, region, slots, near_regions, particles, stats);
   }
 
   // The indicator before this step, with ghosts: interfaces move less than a cell per step
@@ -320,7 +338,15 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
       // value just missed the band instead: not a vacuum.
       ++stats.vacuum_cells;
     }
-    if (cell[1] <= 0.0 && (cell[0] == chi_array[c] || previous.contains(c, cell[0]))) {
+    // A cell joins a region new to it only where that region's own phi_i puts it inside and
+    // one of its particles lies near: at the open end of a filament whose cap was dropped,
+    // the fits of both sheets claim the cells ahead of it, and the region grew a cap of cells
+    // no particle bounds, a cell a step.
+    const double raw = cell[1] + correction[c];
+    const bool near = std::find(&near_regions[c * kMaxSlots], &near_regions[c * kMaxSlots] + kMaxSlots,
+                                static_cast<int>(cell[0])) != &near_regions[c * kMaxSlots] + kMaxSlots;
+    const bool joins = previous.contains(c, cell[0]) && raw <= 0.0 && near;
+    if (cell[1] <= 0.0 && (cell[0] == chi_array[c] || joins)) {
       chi_array[c] = cell[0];
       chi_known[c] = 1;
     } else {
