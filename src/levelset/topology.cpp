@@ -1,5 +1,7 @@
-// Topological evolution (paper 4.2.4): connected components of each region on chi_G, split
-// into new regions or, when too small to resolve, absorbed by the region around them.
+// Topological evolution (paper 4.2.4), in this order each step: touching liquid regions
+// merge; stale cells (a dropped filament's) take the region around them; then the connected
+// components of each region on chi_G split into new regions or, when too small to resolve or
+// no longer bound by their particles, are absorbed by the region around them.
 //
 // Components are labelled by the smallest global index of their cells, which no rank count
 // changes: union-find inside each rank's cells, then rounds of ghost exchange in which a

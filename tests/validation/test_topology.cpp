@@ -61,17 +61,20 @@ Step one_step(const std::string& options, MPI_Comm comm = PETSC_COMM_WORLD) {
   return result;
 }
 
+void expect_one_event(const Step& run, TopologyEvent::Kind kind, int region, int into) {
+  ASSERT_EQ(run.events.size(), 1u);
+  EXPECT_EQ(run.events[0].kind, kind);
+  EXPECT_EQ(run.events[0].region, region);
+  EXPECT_EQ(run.events[0].into, into);
+}
+
 TEST(Topology, RegionInTwoPiecesSplitsIntoTwoRegions) {
   // Strip 0.40 < x < 0.50 cut out: a left piece (x < 0.4) and a larger right one (x > 0.5).
   const std::string options = "-scene_sphere_cuts 0.4,0,0.5,1 -output_dir ";
   const Step parallel = one_step(options + testing::scratch_directory("split"));
   ASSERT_EQ(parallel.before.size(), 2u);
   ASSERT_EQ(parallel.after.size(), 3u);
-  ASSERT_EQ(parallel.events.size(), 1u);
-  const TopologyEvent& event = parallel.events[0];
-  EXPECT_EQ(event.kind, TopologyEvent::Kind::split);
-  EXPECT_EQ(event.region, 1);
-  EXPECT_EQ(event.into, 2);
+  expect_one_event(parallel, TopologyEvent::Kind::split, 1, 2);
   const Region& kept = parallel.after[1];
   const Region& piece = parallel.after[2];
   EXPECT_EQ(piece.phase, Phase::liquid);
@@ -104,10 +107,8 @@ TEST(Topology, PieceTooSmallToResolveJoinsItsSurroundings) {
       "-scene_sphere_cuts 0.33,0,0.37,1 -tracking_min_fragment_radius 3 -output_dir " +
       testing::scratch_directory("fragment"));
   ASSERT_EQ(run.after.size(), 2u);
-  ASSERT_EQ(run.events.size(), 1u);
-  EXPECT_EQ(run.events[0].kind, TopologyEvent::Kind::absorbed);
-  EXPECT_EQ(run.events[0].region, 1);
-  EXPECT_EQ(run.events[0].into, 0);
+  expect_one_event(run, TopologyEvent::Kind::absorbed, 1, 0);
+  if (run.events.empty()) return;
   const double cap = disk_area_between(0.0, 0.33);
   const double cells = static_cast<double>(run.events[0].cells);
   EXPECT_NEAR(cells * kH * kH, cap, 0.5 * cap);  // a staircase of a few cells
@@ -123,10 +124,7 @@ TEST(Topology, TouchingLiquidRegionsMerge) {
       "-scene_spheres 0.3395,0.5,0.16,0.6605,0.5,0.16 -output_dir " +
       testing::scratch_directory("merge"));
   ASSERT_EQ(run.before.size(), 3u);
-  ASSERT_EQ(run.events.size(), 1u);
-  EXPECT_EQ(run.events[0].kind, TopologyEvent::Kind::merged);
-  EXPECT_EQ(run.events[0].region, 2);
-  EXPECT_EQ(run.events[0].into, 1);
+  expect_one_event(run, TopologyEvent::Kind::merged, 2, 1);
   EXPECT_NEAR(run.after[1].target_volume,
               run.before[1].target_volume + run.before[2].target_volume,
               1e-12 * run.before[1].target_volume);
