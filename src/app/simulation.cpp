@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <utility>
 #include <string>
+#include <utility>
 
 #include "mlsls/core/error.hpp"
 #include "mlsls/core/log_stage.hpp"
@@ -223,9 +223,10 @@ void Simulation::track_interfaces() {
   if (t.settle_passes > 0)
     settle_onto_mls_surfaces(*grid_, t, static_cast<int>(regions_.size()), *exchange_, particles_,
                              static_cast<int>(t.settle_passes));
-  // 4.2.4: regions in several pieces split; pieces too small to resolve join their
-  // surroundings.
-  const TopologyStats topology = evolve_topology(*grid_, t, regions_, chi_, *level_sets_, particles_);
+  // 4.2.4: touching liquids merge, regions in several pieces split, and pieces too small to
+  // resolve or left without particles join their surroundings (topology.hpp).
+  const TopologyStats topology =
+      evolve_topology(*grid_, t, regions_, chi_, *level_sets_, particles_);
   topology_events_ = topology.events;
 
   for (const TopologyEvent& event : topology_events_)
@@ -256,8 +257,8 @@ void Simulation::check_finite(const char* stage) const {
     const bool faces = v == face_velocity_;
     const int per_point = faces ? grid_->dim() : 1;
     PetscInt corner[3] = {0, 0, 0}, size[3] = {1, 1, 1};
-    MLSLS_CALL(DMDAGetCorners(faces ? grid_->face_dm() : grid_->cell_dm(), &corner[0],
-                              &corner[1], &corner[2], &size[0], &size[1], &size[2]));
+    MLSLS_CALL(DMDAGetCorners(faces ? grid_->face_dm() : grid_->cell_dm(), &corner[0], &corner[1],
+                              &corner[2], &size[0], &size[1], &size[2]));
     const PetscScalar* values = nullptr;
     const PetscScalar* chi = nullptr;
     PetscInt n = 0;
@@ -287,12 +288,12 @@ void Simulation::check_finite(const char* stage) const {
 }
 
 void Simulation::save_good_state() {
-  const std::pair<Vec, Vec*> fields[] = {{chi_, &good_.chi},
-                                         {phi_, &good_.phi},
-                                         {face_velocity_, &good_.face_velocity},
-                                         {pressure_, &good_.pressure},
-                                         {level_sets_ ? level_sets_->global() : nullptr,
-                                          &good_.level_sets}};
+  const std::pair<Vec, Vec*> fields[] = {
+      {chi_, &good_.chi},
+      {phi_, &good_.phi},
+      {face_velocity_, &good_.face_velocity},
+      {pressure_, &good_.pressure},
+      {level_sets_ ? level_sets_->global() : nullptr, &good_.level_sets}};
   for (const auto& [from, to] : fields) {
     if (!from) continue;
     if (!*to) MLSLS_CALL(VecDuplicate(from, to));
@@ -306,12 +307,12 @@ void Simulation::save_good_state() {
 }
 
 void Simulation::restore_good_state() {
-  const std::pair<Vec, Vec> fields[] = {{good_.chi, chi_},
-                                        {good_.phi, phi_},
-                                        {good_.face_velocity, face_velocity_},
-                                        {good_.pressure, pressure_},
-                                        {good_.level_sets,
-                                         level_sets_ ? level_sets_->global() : nullptr}};
+  const std::pair<Vec, Vec> fields[] = {
+      {good_.chi, chi_},
+      {good_.phi, phi_},
+      {good_.face_velocity, face_velocity_},
+      {good_.pressure, pressure_},
+      {good_.level_sets, level_sets_ ? level_sets_->global() : nullptr}};
   for (const auto& [from, to] : fields)
     if (from && to) MLSLS_CALL(VecCopy(from, to));
   if (level_sets_) level_sets_->update_ghosts();

@@ -343,8 +343,9 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
     // the fits of both sheets claim the cells ahead of it, and the region grew a cap of cells
     // no particle bounds, a cell a step.
     const double raw = cell[1] + correction[c];
-    const bool near = std::find(&near_regions[c * kMaxSlots], &near_regions[c * kMaxSlots] + kMaxSlots,
-                                static_cast<int>(cell[0])) != &near_regions[c * kMaxSlots] + kMaxSlots;
+    const bool near =
+        std::find(&near_regions[c * kMaxSlots], &near_regions[c * kMaxSlots] + kMaxSlots,
+                  static_cast<int>(cell[0])) != &near_regions[c * kMaxSlots] + kMaxSlots;
     const bool joins = previous.contains(c, cell[0]) && raw <= 0.0 && near;
     if (cell[1] <= 0.0 && (cell[0] == chi_array[c] || joins)) {
       chi_array[c] = cell[0];

@@ -49,8 +49,8 @@ class CellWalker {
     ijk[2] = owned_.begin[2] + c / (n_[0] * n_[1]);
   }
   bool is_owned(PetscInt i, PetscInt j, PetscInt k) const {
-    return i >= owned_.begin[0] && i < owned_.end[0] && j >= owned_.begin[1] &&
-           j < owned_.end[1] && k >= owned_.begin[2] && k < owned_.end[2];
+    return i >= owned_.begin[0] && i < owned_.end[0] && j >= owned_.begin[1] && j < owned_.end[1] &&
+           k >= owned_.begin[2] && k < owned_.end[2];
   }
   PetscInt owned_index(PetscInt i, PetscInt j, PetscInt k) const {
     return ((k - owned_.begin[2]) * n_[1] + (j - owned_.begin[1])) * n_[0] + (i - owned_.begin[0]);
@@ -200,9 +200,11 @@ std::map<Key, Value> sum_over_ranks(MPI_Comm comm, const std::map<Key, Value>& l
   for (size_t at = 0; at + kWidth <= all.size(); at += kWidth) {
     Key key;
     size_t part = at;
-    std::apply([&](auto&... field) { ((field = static_cast<std::decay_t<decltype(field)>>(
-                                          all[part++])), ...); },
-               key);
+    std::apply(
+        [&](auto&... field) {
+          ((field = static_cast<std::decay_t<decltype(field)>>(all[part++])), ...);
+        },
+        key);
     if constexpr (std::is_integral_v<Value>)
       total[key] += std::llround(all[at + kWidth - 1]);
     else
@@ -213,8 +215,8 @@ std::map<Key, Value> sum_over_ranks(MPI_Comm comm, const std::map<Key, Value>& l
 
 // What becomes of a component that is not its region's largest.
 struct Fate {
-  int region = 0;       // its region now
-  int into = 0;         // the region it joins, or the new region it becomes
+  int region = 0;  // its region now
+  int into = 0;    // the region it joins, or the new region it becomes
   bool absorbed = false;
   bool unbound = false;  // no particles bound it
   long long cells = 0;
@@ -224,8 +226,8 @@ struct Fate {
 // smallest-index region of their group. phi_ij = min(phi_i, phi_j) in the slots; the particles
 // on the boundary between them (their region's outer side, 0.75 h along the normal, lies in
 // the other; the paper's r_MRG = 0.75 h) go.
-void merge_touching_liquids(const Grid& grid, const CellWalker& walk, RegionTable& regions,
-                            Vec chi, RegionalLevelSets& level_sets, Particles& particles,
+void merge_touching_liquids(const Grid& grid, const CellWalker& walk, RegionTable& regions, Vec chi,
+                            RegionalLevelSets& level_sets, Particles& particles,
                             TopologyStats& stats) {
   const DM dm = grid.cell_dm();
   const PetscInt n = walk.count();
@@ -245,7 +247,8 @@ void merge_touching_liquids(const Grid& grid, const CellWalker& walk, RegionTabl
         PetscInt next[3] = {ijk[0], ijk[1], ijk[2]};
         ++next[d];
         if (next[d] >= grid.cells()[d]) continue;
-        const long other = region_at(chi_local.values(), walk.ghosted_index(next[0], next[1], next[2]));
+        const long other =
+            region_at(chi_local.values(), walk.ghosted_index(next[0], next[1], next[2]));
         if (other != own && liquid(other))
           ++local_pairs[{std::min(own, other), std::max(own, other)}];
       }
@@ -297,7 +300,8 @@ void merge_touching_liquids(const Grid& grid, const CellWalker& walk, RegionTabl
     }
     particles.keep_owned_where(keep);
     for (size_t p = 0; p < particles.owned; ++p)
-      if (particles.region[p] >= 0) particles.region[p] = static_cast<int>(find(particles.region[p]));
+      if (particles.region[p] >= 0)
+        particles.region[p] = static_cast<int>(find(particles.region[p]));
   }
   // chi, and the slots: a region's slot takes its group's index, the smaller phi kept.
   {
@@ -471,10 +475,12 @@ std::string describe(const TopologyEvent& event, const RegionTable& regions) {
                                                            : std::string());
   };
   if (event.kind == TopologyEvent::Kind::absorbed)
-    return name(event.region) + ": " + (event.unbound ? "a piece no particles bound, " : "a fragment of ") +
+    return name(event.region) + ": " +
+           (event.unbound ? "a piece no particles bound, " : "a fragment of ") +
            std::to_string(event.cells) + " cells, joined " + name(event.into);
   if (event.kind == TopologyEvent::Kind::merged)
-    return name(event.region) + ": touched " + name(event.into) + " of the same liquid and merged into it";
+    return name(event.region) + ": touched " + name(event.into) +
+           " of the same liquid and merged into it";
   return name(event.region) + ": split, a piece of " + std::to_string(event.cells) +
          " cells became " + name(event.into);
 }
@@ -496,15 +502,14 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
   std::map<std::tuple<double, long>, long long> local_sizes;
   MLSLS_CALL(VecGetArrayRead(labels, &label));
   MLSLS_CALL(VecGetArrayRead(chi, &chi_read));
-  for (PetscInt c = 0; c < n; ++c)
-    ++local_sizes[{PetscRealPart(label[c]), region_at(chi_read, c)}];
+  for (PetscInt c = 0; c < n; ++c) ++local_sizes[{PetscRealPart(label[c]), region_at(chi_read, c)}];
   MLSLS_CALL(VecRestoreArrayRead(chi, &chi_read));
   MLSLS_CALL(VecRestoreArrayRead(labels, &label));
   const auto sizes = sum_over_ranks(grid.comm(), local_sizes);
   // A piece whose boundary its own particles do not bound (fewer than half of its cells next
   // to another region hold a slot of its region) is stale: cells outside every band keep
   // their region, so a patch whose particles were all dropped (a filament thinner than a
-  // cell) would stay forever. It joins the region around it.
+  // cell) would stay forever. Unless it is its region's largest, it joins the region around it.
   std::map<std::tuple<double, int>, long long> local_bounds;  // (label, 0: boundary, 1: bound)
   {
     const LocalCopy chi_local(dm, chi, -1.0);
@@ -536,11 +541,12 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
     const auto bound = bounds.find({id, 1});
     return 2 * (bound == bounds.end() ? 0 : bound->second) < boundary->second;
   };
-  // Each region keeps its largest bound piece.
+  // Each region keeps its largest piece, bound or not: where a sheet thinner than a cell lost
+  // the particles on both sides, the region around it (the ambient, in the Enright test) is
+  // unbound along much of its boundary, and absorbing it would hand the domain to the sheet.
   std::map<long, std::pair<double, long long>> largest;  // region -> (label, cells)
   for (const auto& [key, cells] : sizes) {
     const auto [id, region] = key;
-    if (unbound(id)) continue;
     auto it = largest.find(region);
     if (it == largest.end() || cells > it->second.second) largest[region] = {id, cells};
   }
@@ -614,8 +620,8 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
     MLSLS_CALL(VecRestoreArrayRead(chi, &chi_read));
     MLSLS_CALL(VecRestoreArrayRead(labels, &label));
   }
-  const bool any_split = std::any_of(fates.begin(), fates.end(),
-                                     [](const auto& f) { return !f.second.absorbed; });
+  const bool any_split =
+      std::any_of(fates.begin(), fates.end(), [](const auto& f) { return !f.second.absorbed; });
   const int passes = any_split ? static_cast<int>(std::ceil(tracking.band)) + 1 : 0;
   for (int pass = 0; pass < passes; ++pass) {
     std::vector<std::pair<PetscInt, double>> grown;
@@ -668,7 +674,8 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
   }
   const auto piece_volumes = sum_over_ranks(grid.comm(), local_volumes);
   std::map<long, double> region_volume;
-  for (const auto& [key, volume] : piece_volumes) region_volume[region_of_label[std::get<0>(key)]] += volume;
+  for (const auto& [key, volume] : piece_volumes)
+    region_volume[region_of_label[std::get<0>(key)]] += volume;
   for (auto& [id, fate] : fates) {
     Region& parent = regions[fate.region];
     TopologyEvent event;
@@ -676,12 +683,7 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
     event.cells = fate.cells;
     if (fate.absorbed) {
       // The targets stay: a region's volume is conserved through a numerical loss of a
-      // fragment (divergence control restores it). Only a region that is gone altogether
-      // (its last piece was stale) hands its target back to the region it split from.
-      if (largest.count(fate.region) == 0 && parent.parent >= 0 && parent.target_volume > 0.0) {
-        regions[parent.parent].target_volume += parent.target_volume;
-        parent.target_volume = 0.0;
-      }
+      // fragment (divergence control restores it).
       event.kind = TopologyEvent::Kind::absorbed;
       event.unbound = fate.unbound;
     } else {

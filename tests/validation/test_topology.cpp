@@ -103,9 +103,9 @@ TEST(Topology, RegionInTwoPiecesSplitsIntoTwoRegions) {
 TEST(Topology, PieceTooSmallToResolveJoinsItsSurroundings) {
   // Strip 0.33 < x < 0.37 cut out: the left cap (x < 0.33, 1.9 cells wide, 17.5 cells)
   // lies below a fragment radius of 3 cells (28 cells) and joins the ambient region.
-  const Step run = one_step(
-      "-scene_sphere_cuts 0.33,0,0.37,1 -tracking_min_fragment_radius 3 -output_dir " +
-      testing::scratch_directory("fragment"));
+  const Step run =
+      one_step("-scene_sphere_cuts 0.33,0,0.37,1 -tracking_min_fragment_radius 3 -output_dir " +
+               testing::scratch_directory("fragment"));
   ASSERT_EQ(run.after.size(), 2u);
   expect_one_event(run, TopologyEvent::Kind::absorbed, 1, 0);
   if (run.events.empty()) return;
@@ -120,13 +120,11 @@ TEST(Topology, PieceTooSmallToResolveJoinsItsSurroundings) {
 
 TEST(Topology, TouchingLiquidRegionsMerge) {
   // Two liquid disks r 0.16 a thousandth apart: their cells meet across six faces.
-  const Step run = one_step(
-      "-scene_spheres 0.3395,0.5,0.16,0.6605,0.5,0.16 -output_dir " +
-      testing::scratch_directory("merge"));
+  const Step run = one_step("-scene_spheres 0.3395,0.5,0.16,0.6605,0.5,0.16 -output_dir " +
+                            testing::scratch_directory("merge"));
   ASSERT_EQ(run.before.size(), 3u);
   expect_one_event(run, TopologyEvent::Kind::merged, 2, 1);
-  EXPECT_NEAR(run.after[1].target_volume,
-              run.before[1].target_volume + run.before[2].target_volume,
+  EXPECT_NEAR(run.after[1].target_volume, run.before[1].target_volume + run.before[2].target_volume,
               1e-12 * run.before[1].target_volume);
   EXPECT_EQ(run.after[2].target_volume, 0.0);
   for (double region : run.chi) EXPECT_NE(region, 2.0);

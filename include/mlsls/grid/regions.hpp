@@ -28,8 +28,8 @@ struct Region {
   std::array<double, 3> velocity = {0, 0, 0};  // m/s; volume-averaged
   double divergence_control = 0.0;             // integral of the volume error (Kim 2007)
   long long cells = 0;                         // cells with chi = id
-  double area = 0.0;   // m^2 (2D: m); length/area of the extracted surface, 0 without tracking
-  std::string origin;  // what created it, e.g. "sphere 3" or "ambient"
+  double area = 0.0;     // m^2 (2D: m); length/area of the extracted surface, 0 without tracking
+  std::string origin;    // what created it, e.g. "sphere 3" or "ambient"
   PetscInt parent = -1;  // the region it split from (paper 4.2.4); -1 for the scene's own
 };
 

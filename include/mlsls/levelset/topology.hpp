@@ -10,7 +10,7 @@
 //     volumes stay: divergence control conserves each region's volume through the loss.
 //   - A piece that its own particles no longer bound (they were dropped, as on a filament
 //     thinner than a cell, while the cells beyond every band kept their region) joins the
-//     region around it too, whatever its size.
+//     region around it too, whatever its size, unless it is its region's largest.
 //   - Merging: liquid regions whose cells touch become one, the smallest index of the group
 //     (gas regions never merge: the film between two bubbles stays).
 #pragma once
@@ -30,10 +30,10 @@ namespace mlsls {
 
 struct TopologyEvent {
   enum class Kind { split, absorbed, merged } kind = Kind::split;
-  int region = 0;         // the region that lost the piece (merged: the region merged away)
-  int into = 0;           // split: the new region; absorbed, merged: the region that took it
-  long long cells = 0;    // cells of the piece (0 for merged)
-  bool unbound = false;   // absorbed: the piece's own particles no longer bound it
+  int region = 0;        // the region that lost the piece (merged: the region merged away)
+  int into = 0;          // split: the new region; absorbed, merged: the region that took it
+  long long cells = 0;   // cells of the piece (0 for merged)
+  bool unbound = false;  // absorbed: the piece's own particles no longer bound it
 };
 
 struct TopologyStats {
