@@ -2,14 +2,8 @@
 # On the GPU machine's 16 CPU cores (../shared/device/README.md): the pressure solver table
 # of issue 5 (set-up and solve at 64^3 and 128^3, density ratio 1000, each preconditioner)
 # and the tracking cost per stage of the Enright deformation at 100^3 (first 20 steps).
-# Packed with
-#   ../shared/device/pack-runtime.sh .device build/bin/mlsls build/bin/mlsls-bench -- inputs
-set -uo pipefail
-out=${OUT:-/tmp/out}
-mkdir -p "$out"
-tar xf .device/runtime.tar.xz -C /tmp && source /tmp/runtime/env.sh
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-lscpu | grep -E "Model name|^CPU\(s\)" | tee "$out/cpu.txt"
+# Packing: see device-common.sh.
+source "$(dirname "$0")/device-common.sh"
 timeout 300 mpirun --oversubscribe -n 16 mlsls-bench pressure -grid_cells 64,128 -dim 3 \
   > "$out/pressure_np16.txt" 2>&1
 echo "pressure exit $?"; grep -v "^{" "$out/pressure_np16.txt" | tail -12

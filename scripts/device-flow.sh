@@ -4,14 +4,8 @@
 #     ranks, per-stage times from -log_view.
 #  2. The inviscid mode-2 drop (inputs/validation/oscillating_drop_2d.opts) at D/h 25.6 and
 #     51.2 (128^2, 256^2), three periods, 8 ranks each side by side: energy.csv per run.
-# Packed with
-#   ../shared/device/pack-runtime.sh .device build/bin/mlsls build/bin/mlsls-bench -- inputs
-set -uo pipefail
-out=${OUT:-/tmp/out}
-mkdir -p "$out"
-tar xf .device/runtime.tar.xz -C /tmp && source /tmp/runtime/env.sh
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-lscpu | grep -E "Model name|^CPU\(s\)" | tee "$out/cpu.txt"
+# Packing: see device-common.sh.
+source "$(dirname "$0")/device-common.sh"
 inputs=/tmp/runtime/extras/inputs
 timeout 200 mpirun --oversubscribe -n 16 mlsls -options_file $inputs/four_bubbles_3d.opts -flow \
   -max_steps 10 -output_every 0 -output_dir /tmp/fb128 -log_view > "$out/four_bubbles_128_np16.log" 2>&1

@@ -3,14 +3,8 @@
 # (inputs/validation/oscillating_drop_2d.opts, VALIDATION.md "Flow") at D/h 51.2 in 2D
 # (256^2) and its 3D version at D/h 12.8 (64^3, r = R (1 + 0.05 P_2(cos theta))), three
 # periods each, 8 ranks each side by side. energy.csv and regions.csv of each run come back.
-# Packed with
-#   ../shared/device/pack-runtime.sh .device build/bin/mlsls build/bin/mlsls-bench -- inputs
-set -uo pipefail
-out=${OUT:-/tmp/out}
-mkdir -p "$out"
-tar xf .device/runtime.tar.xz -C /tmp && source /tmp/runtime/env.sh
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-lscpu | grep -E "Model name|^CPU\(s\)" | tee "$out/cpu.txt"
+# Packing: see device-common.sh.
+source "$(dirname "$0")/device-common.sh"
 opts=/tmp/runtime/extras/inputs/validation/oscillating_drop_2d.opts
 timeout 500 mpirun --oversubscribe -n 8 mlsls -options_file $opts -grid_cells 256 -end_time 0.2435 \
   -output_every 4 -output_dir /tmp/drop2d_256 > "$out/drop2d_256_np8.log" 2>&1 &

@@ -78,6 +78,15 @@ class CellWalker {
           f(a, b, e);
         }
   }
+  // Whether a cell of the 3^dim neighbourhood of (i, j, k) in the ghosted `chi` holds a region
+  // other than `own`.
+  bool touches_other_region(const PetscScalar* chi, const PetscInt ijk[3], long own) const {
+    bool touches = false;
+    neighbours(ijk, [&](PetscInt a, PetscInt b, PetscInt e) {
+      touches = touches || std::lround(PetscRealPart(chi[ghosted_index(a, b, e)])) != own;
+    });
+    return touches;
+  }
 
  private:
   const Grid& grid_;
@@ -371,11 +380,9 @@ long long dissolve_unbound_cells(const Grid& grid, const CellWalker& walk,
       double phi = 0.0;
       unbound[c] =
           own >= 0 && !find_regional_phi(&slots[c * kSlotDofs], static_cast<int>(own), &phi);
-      bool boundary = false;
-      walk.neighbours(ijk, [&](PetscInt a, PetscInt b, PetscInt e) {
-        boundary = boundary || region_at(chi_local.values(), walk.ghosted_index(a, b, e)) != own;
-      });
-      out[c] = unbound[c] && boundary ? static_cast<double>(own) : -1.0;
+      out[c] = unbound[c] && walk.touches_other_region(chi_local.values(), ijk, own)
+                   ? static_cast<double>(own)
+                   : -1.0;
     }
     MLSLS_CALL(VecRestoreArray(stale, &out));
     MLSLS_CALL(VecRestoreArrayRead(level_sets.global(), &slots));
@@ -520,11 +527,7 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
       PetscInt ijk[3];
       walk.cell_of(c, ijk);
       const long own = region_at(chi_local.values(), walk.ghosted_index(ijk[0], ijk[1], ijk[2]));
-      bool boundary = false;
-      walk.neighbours(ijk, [&](PetscInt a, PetscInt b, PetscInt e) {
-        boundary = boundary || region_at(chi_local.values(), walk.ghosted_index(a, b, e)) != own;
-      });
-      if (!boundary || own < 0) continue;
+      if (own < 0 || !walk.touches_other_region(chi_local.values(), ijk, own)) continue;
       const double id = PetscRealPart(label[c]);
       ++local_bounds[{id, 0}];
       double phi = 0.0;
