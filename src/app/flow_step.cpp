@@ -53,24 +53,48 @@ void Simulation::solve_flow() {
     Particles with_halo = particles_;
     exchange_->exchange_halo(with_halo, std::max(tracking_halo_width(*grid_, p.tracking),
                                                  tracking_halo_width(*grid_, curvature_fit)));
-    surface_tension_jumps(*grid_, curvature_fit, with_halo, regions_, chi_, phi_,
-                          p.surface_tension, face_jump_);
+    const double max_curvature = (p.dim - 1) / (p.curvature_min_radius * grid_->h());
+    const SurfaceTensionStats jumps =
+        surface_tension_jumps(*grid_, curvature_fit, with_halo, regions_, chi_, phi_,
+                              p.surface_tension, max_curvature, face_jump_);
+    if (monitor_tracking_)
+      PetscPrintf(comm_,
+                  "  surface tension: faces %lld  one_sided %lld  no_curvature %lld  "
+                  "bounded %lld\n",
+                  jumps.interface_faces, jumps.one_sided, jumps.no_curvature, jumps.bounded);
   }
   // Divergence control (Kim et al. 2007): each region's volume error x = (V - V0) / V0
   // drives a source div u = -(k_p x + k_i integral x dt) in its cells, a PI controller with
-  // Kim's gains k_p = 2.3 / (25 dt), k_i = (k_p / 8.4)^2. Their dt is the stable step, not
-  // the last one cut to -end_time: a sliver step's 1/dt gain turned the volume error into a
-  // velocity spike (the oscillating drop's kinetic energy x14 in its last step of 2.4e-5 s).
+  // Kim's gains k_p = 2.3 / (25 dt), k_i = (k_p / 8.4)^2. Their dt is not the last step cut
+  // to -end_time (a sliver step's 1/dt gain turned the volume error into a velocity spike:
+  // the oscillating drop's kinetic energy x14 in its last step of 2.4e-5 s), nor one the
+  // advection limit cut (time_step.cpp: TimeStep::control).
   update_derived_fields();  // current region volumes
-  const double gain_dt = std::max(dt_, stable_dt_);
+  const double gain_dt = std::max(dt_, control_dt_);
   const double k_p = 2.3 / (25.0 * gain_dt), k_i = (k_p / 8.4) * (k_p / 8.4);
+  // The source moves a region's boundary by s V dt / A per step, at most s dt R / dim (a
+  // sphere of the same volume has the least area A). It is held to h / 10 per step, the
+  // particles' own correction cap (grid_to_particles), and the integral stops while it is
+  // held (anti-windup): a volume error of hundreds of percent, left by pieces of a split
+  // region absorbed by its neighbours, drove sources of 270 / s and doubled the four
+  // bubbles' energy in 0.1 s.
+  const int dim = static_cast<int>(p.dim);
   std::vector<double> source(regions_.size(), 0.0);
   for (size_t r = 0; r < regions_.size(); ++r) {
     Region& region = regions_[r];
-    if (!(region.target_volume > 0.0)) continue;
+    if (!(region.target_volume > 0.0) || !(region.volume > 0.0)) continue;
     const double error = (region.volume - region.target_volume) / region.target_volume;
-    region.divergence_control += error * dt_;
-    source[r] = -(k_p * error + k_i * region.divergence_control);
+    const double radius =
+        dim == 2 ? std::sqrt(region.volume / M_PI) : std::cbrt(3.0 * region.volume / (4.0 * M_PI));
+    const double held = 0.1 * grid_->h() * dim / (radius * dt_);
+    const double integral = region.divergence_control + error * dt_;
+    const double wanted = -(k_p * error + k_i * integral);
+    if (std::fabs(wanted) <= held) {
+      region.divergence_control = integral;
+      source[r] = wanted;
+    } else {
+      source[r] = std::copysign(held, wanted);
+    }
   }
   {
     const PetscScalar* region_of = nullptr;

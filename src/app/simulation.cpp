@@ -150,6 +150,7 @@ void Simulation::step() {
   const TimeStep time_step = compute_time_step();
   dt_ = time_step.dt;
   stable_dt_ = time_step.stable;
+  control_dt_ = time_step.control;
   if (!(stable_dt_ > 0.0) || !std::isfinite(stable_dt_))
     throw StepFailure("stage time_step: dt = " + std::to_string(stable_dt_) + " s from " +
                       time_step.limit + " (check the densities, -surface_tension and -gravity)");

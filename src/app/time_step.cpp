@@ -2,6 +2,7 @@
 // time left to -end_time; with -flow also the capillary and gravity limits.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "mlsls/app/simulation.hpp"
 #include "mlsls/core/error.hpp"
@@ -30,8 +31,14 @@ Simulation::TimeStep Simulation::compute_time_step() const {
   }
   double dt = p.max_dt;
   const char* binding = "-max_dt";
+  // The bound of the limits that do not depend on the flow's speed (capillary, gravity).
+  double speed_free = std::numeric_limits<double>::infinity();
   auto limit = [&](double bound, const char* name) {
     if (!(bound >= dt)) dt = bound, binding = name;  // NaN bounds win: reported
+  };
+  auto speed_free_limit = [&](double bound, const char* name) {
+    speed_free = std::min(speed_free, bound);
+    limit(bound, name);
   };
   const double h = grid_->h();
   if (max_speed > 0.0) limit(p.cfl * h / max_speed, "the advection CFL limit");
@@ -45,18 +52,24 @@ Simulation::TimeStep Simulation::compute_time_step() const {
         return std::sqrt(density_sum * h * h * h / (4.0 * M_PI * k * p.surface_tension));
       };
       if (gas > 0 && liquid > 0)
-        limit(capillary(p.liquid_density + p.gas_density, 1),
-              "the liquid-gas capillary limit sqrt((rho_l + rho_g) h^3 / (4 pi gamma))");
+        speed_free_limit(capillary(p.liquid_density + p.gas_density, 1),
+                         "the liquid-gas capillary limit sqrt((rho_l + rho_g) h^3 / (4 pi gamma))");
       if (gas > 1)
-        limit(capillary(2.0 * p.gas_density, 2),
-              "the gas-gas film capillary limit sqrt(2 rho_g h^3 / (8 pi gamma))");
+        speed_free_limit(capillary(2.0 * p.gas_density, 2),
+                         "the gas-gas film capillary limit sqrt(2 rho_g h^3 / (8 pi gamma))");
     }
     // Gravity: a body starting from rest falls at most CFL h in one step, g dt^2 / 2 <= CFL h.
     const double g = std::sqrt(p.gravity[0] * p.gravity[0] + p.gravity[1] * p.gravity[1] +
                                p.gravity[2] * p.gravity[2]);
-    if (g > 0.0) limit(std::sqrt(2.0 * p.cfl * h / g), "the gravity limit sqrt(2 CFL h / |g|)");
+    if (g > 0.0)
+      speed_free_limit(std::sqrt(2.0 * p.cfl * h / g), "the gravity limit sqrt(2 CFL h / |g|)");
   }
-  TimeStep step{dt, dt, binding};
+  // Divergence control's gains scale with 1 / dt. Taken from a dt the advection limit has
+  // cut, a velocity spike stiffens the controller, whose source feeds the spike: the four
+  // bubbles' dt fell from 1.35e-3 s to 1e-35 s in 20 steps. The speed-free step stops that.
+  const double control =
+      std::isfinite(speed_free) ? std::max(dt, std::min(speed_free, p.max_dt)) : dt;
+  TimeStep step{dt, dt, control, binding};
   const double left = p.end_time - time_;
   // Take the remainder in one step rather than leave a sliver for the next.
   if (dt >= left || left - dt < 1e-6 * dt) step.dt = left;

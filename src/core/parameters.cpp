@@ -94,6 +94,7 @@ const char* const kNumericOptions[] = {"-dim",
                                        "-tracking_band",
                                        "-tracking_mls_radius",
                                        "-curvature_mls_radius",
+                                       "-curvature_min_radius",
                                        "-tracking_remove_radius",
                                        "-tracking_settle_passes",
                                        "-tracking_min_fragment_radius"};
@@ -210,6 +211,10 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
     PetscCall(PetscOptionsReal("-curvature_mls_radius",
                                "MLS kernel radius of the surface-tension curvature fits (cells)",
                                nullptr, p.curvature_mls_radius, &p.curvature_mls_radius, nullptr));
+    PetscCall(PetscOptionsReal("-curvature_min_radius",
+                               "Smallest radius of curvature of a surface-tension jump (cells): "
+                               "|kappa| <= (dim - 1) / (R_min h)",
+                               nullptr, p.curvature_min_radius, &p.curvature_min_radius, nullptr));
     PetscCall(PetscOptionsEList("-velocity_limiter",
                                 "MacCormack limiter of the velocity advection: none, clamp to the "
                                 "stencil's bounds, or revert to semi-Lagrangian there",
@@ -378,9 +383,9 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   require(p.liquid_density > 0, "-liquid_density: must be positive");
   require(p.gas_density > 0, "-gas_density: must be positive");
   require(p.surface_tension >= 0, "-surface_tension: must be >= 0");
-  require(p.tracking.settle_passes >= -1 && p.tracking.settle_passes <= 4,
-          "-tracking_settle_passes: must lie in 0..4, got " +
-              std::to_string(p.tracking.settle_passes));
+  require(
+      p.tracking.settle_passes >= -1 && p.tracking.settle_passes <= 4,
+      "-tracking_settle_passes: must lie in 0..4, got " + std::to_string(p.tracking.settle_passes));
   if (p.tracking.settle_passes < 0) p.tracking.settle_passes = p.flow ? 1 : 0;
   require(p.tracking.min_fragment_radius >= 0.0 && p.tracking.min_fragment_radius <= 10.0,
           "-tracking_min_fragment_radius: must lie in [0, 10] cells, got " +
@@ -388,6 +393,9 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   require(p.curvature_mls_radius >= 1.0 && p.curvature_mls_radius <= 6.0,
           "-curvature_mls_radius: must lie in [1, 6] cells, got " +
               std::to_string(p.curvature_mls_radius));
+  require(p.curvature_min_radius >= 0.5 && p.curvature_min_radius <= 100.0,
+          "-curvature_min_radius: must lie in [0.5, 100] cells, got " +
+              std::to_string(p.curvature_min_radius));
   require(p.vortex_period > 0, "-vortex_period: must be positive");
   require(!(p.flow && p.prescribed_velocity != PrescribedVelocity::none),
           "-flow: the flow solver and -prescribed_velocity exclude each other");
@@ -420,7 +428,8 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   require(s.liquid_wave.empty() ||
               (s.liquid_wave.size() == 2 && s.liquid_wave[1] > 0 && s.liquid_below >= 0),
           "-scene_liquid_wave: need a,lambda with lambda > 0, on a tank (-scene_liquid_below), "
-          "got " + describe(s.liquid_wave));
+          "got " +
+              describe(s.liquid_wave));
   require(s.sphere_mode.empty() ||
               (s.sphere_mode.size() == 2 && s.sphere_mode[0] >= 1 &&
                s.sphere_mode[0] == std::floor(s.sphere_mode[0]) && std::fabs(s.sphere_mode[1]) < 1),

@@ -1,5 +1,6 @@
 #include "mlsls/flow/surface_tension.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -20,7 +21,7 @@ double interface_count(Phase a, Phase b) {
 template <int Dim>
 SurfaceTensionStats jumps(const Grid& grid, const RegionSurfaces& surfaces,
                           const RegionTable& regions, Vec chi, Vec phi, double gamma,
-                          Vec face_jump) {
+                          double max_curvature, Vec face_jump) {
   SurfaceTensionStats stats;
   LocalCopy local_phi(grid.cell_dm(), phi), local_chi(grid.cell_dm(), chi);
   const ArrayBox cells = ghosted_box(grid.cell_dm(), Dim);
@@ -79,14 +80,22 @@ SurfaceTensionStats jumps(const Grid& grid, const RegionSurfaces& surfaces,
             ++stats.no_curvature;
             continue;
           }
+          if (std::fabs(kappa) > max_curvature) {
+            // Tighter than the grid resolves: a fit on a few particles at a junction or a
+            // pinching tip (measured up to kappa h = 107 where two bubbles met), whose jump
+            // would accelerate the gas there to tens of m/s in one step.
+            kappa = std::clamp(kappa, -max_curvature, max_curvature);
+            ++stats.bounded;
+          }
           value = -k * gamma * kappa;  // p(upper) - p(lower) = p_b - p_a
         }
   MLSLS_CALL(VecRestoreArray(face_jump, &jump));
-  long long counts[3] = {stats.interface_faces, stats.one_sided, stats.no_curvature};
-  MPI_Allreduce(MPI_IN_PLACE, counts, 3, MPI_LONG_LONG, MPI_SUM, grid.comm());
+  long long counts[4] = {stats.interface_faces, stats.one_sided, stats.no_curvature, stats.bounded};
+  MPI_Allreduce(MPI_IN_PLACE, counts, 4, MPI_LONG_LONG, MPI_SUM, grid.comm());
   stats.interface_faces = counts[0];
   stats.one_sided = counts[1];
   stats.no_curvature = counts[2];
+  stats.bounded = counts[3];
   return stats;
 }
 
@@ -94,10 +103,13 @@ SurfaceTensionStats jumps(const Grid& grid, const RegionSurfaces& surfaces,
 
 SurfaceTensionStats surface_tension_jumps(const Grid& grid, const TrackingParameters& tracking,
                                           const Particles& particles, const RegionTable& regions,
-                                          Vec chi, Vec phi, double surface_tension, Vec face_jump) {
+                                          Vec chi, Vec phi, double surface_tension,
+                                          double max_curvature, Vec face_jump) {
   const RegionSurfaces surfaces(grid, tracking, particles, static_cast<int>(regions.size()));
-  return grid.dim() == 2 ? jumps<2>(grid, surfaces, regions, chi, phi, surface_tension, face_jump)
-                         : jumps<3>(grid, surfaces, regions, chi, phi, surface_tension, face_jump);
+  return grid.dim() == 2 ? jumps<2>(grid, surfaces, regions, chi, phi, surface_tension,
+                                    max_curvature, face_jump)
+                         : jumps<3>(grid, surfaces, regions, chi, phi, surface_tension,
+                                    max_curvature, face_jump);
 }
 
 }  // namespace mlsls

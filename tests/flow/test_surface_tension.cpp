@@ -51,7 +51,8 @@ DropResult static_drop(int dim) {
   MLSLS_CALL(DMCreateGlobalVector(grid.cell_dm(), &pressure));
   DropResult result;
   result.stats = surface_tension_jumps(grid, p.tracking, particles, simulation.regions(),
-                                       simulation.chi(), simulation.phi(), gamma, jump);
+                                       simulation.chi(), simulation.phi(), gamma,
+                                       (dim - 1) / (p.curvature_min_radius * h), jump);
   compute_face_density(grid, simulation.phi(), simulation.chi(), simulation.regions().densities(),
                        density);
   MLSLS_CALL(VecSet(velocity, 0.0));
@@ -86,6 +87,7 @@ TEST(SurfaceTension, StaticDropHasTheLaplaceJump2D) {
   EXPECT_LT(std::fabs(r.laplace_error), 1e-2);  // VALIDATION.md: within 1% at D/h 25.6
   EXPECT_GT(r.stats.interface_faces, 100);
   EXPECT_EQ(r.stats.no_curvature, 0);
+  EXPECT_EQ(r.stats.bounded, 0);  // a resolved surface never meets the curvature bound
 }
 
 TEST(SurfaceTension, StaticDropHasTheLaplaceJump3D) {
@@ -98,6 +100,52 @@ TEST(SurfaceTension, StaticDropHasTheLaplaceJump3D) {
               r.max_velocity, r.max_velocity / r.capillary_velocity);
   EXPECT_LT(std::fabs(r.laplace_error), 1e-2);
   EXPECT_EQ(r.stats.no_curvature, 0);
+  EXPECT_EQ(r.stats.bounded, 0);
+}
+
+// The corners of a square are sharper than any grid resolves: their fits give curvatures
+// beyond (dim - 1) / (R_min h), which the jumps must not carry (-curvature_min_radius).
+TEST(SurfaceTension, CornerCurvatureIsBoundedByTheSmallestResolvedRadius) {
+  const double gamma = 0.07;
+  const Parameters p = testing::parameters_from(
+      "-dim 2 -grid_cells 64 -scene primitives -scene_boxes 0.3,0.3,0.7,0.7 "
+      "-scene_box_phase liquid -scene_ambient_phase gas -liquid_density 1000 -gas_density 1 "
+      "-surface_tension 0.07 -output_every 0 -output_dir " +
+      testing::scratch_directory("corner_curvature"));
+  Simulation simulation(PETSC_COMM_WORLD, p);
+  simulation.initialize();
+  const Grid& grid = simulation.grid();
+  Particles particles = simulation.particles();
+  const ParticleExchange exchange(grid);
+  TrackingParameters fit = p.tracking;
+  fit.mls_radius = p.curvature_mls_radius;
+  exchange.exchange_halo(
+      particles, std::max(tracking_halo_width(grid, p.tracking), tracking_halo_width(grid, fit)));
+  Vec jump = nullptr;
+  MLSLS_CALL(DMCreateGlobalVector(grid.face_dm(), &jump));
+  auto largest_jump = [&](double max_curvature, SurfaceTensionStats* stats) {
+    *stats = surface_tension_jumps(grid, fit, particles, simulation.regions(), simulation.chi(),
+                                   simulation.phi(), gamma, max_curvature, jump);
+    PetscReal largest = 0.0;
+    MLSLS_CALL(VecNorm(jump, NORM_INFINITY, &largest));
+    return largest;
+  };
+  const double bound = 1.0 / (p.curvature_min_radius * grid.h());
+  SurfaceTensionStats free_stats, bounded_stats;
+  const double free = largest_jump(1e300, &free_stats);
+  const double bounded = largest_jump(bound, &bounded_stats);
+  PetscPrintf(PETSC_COMM_WORLD,
+              "square 0.4 x 0.4 at h 1/64: largest |kappa| h unbounded %.3f, bounded %.3f "
+              "(bound %.3f, %lld of %lld faces cut)\n",
+              free / gamma * grid.h(), bounded / gamma * grid.h(), bound * grid.h(),
+              bounded_stats.bounded, bounded_stats.interface_faces);
+  EXPECT_GT(free, gamma * bound);  // the corners do exceed it
+  EXPECT_LE(bounded, gamma * bound * (1.0 + 1e-12));
+  EXPECT_GT(bounded_stats.bounded, 0);
+  EXPECT_EQ(free_stats.bounded, 0);
+  // Along the flat sides, away from the corners, the fits are untouched.
+  EXPECT_LT(bounded_stats.bounded, bounded_stats.interface_faces / 4);
+  MLSLS_CALL(VecDestroy(&jump));
 }
 
 }  // namespace

@@ -11,10 +11,10 @@
 #include "mlsls/flow/pressure_projection.hpp"
 #include "mlsls/grid/grid.hpp"
 #include "mlsls/grid/regions.hpp"
-#include "mlsls/levelset/topology.hpp"
 #include "mlsls/io/output.hpp"
 #include "mlsls/io/surfaces.hpp"
 #include "mlsls/levelset/regional_level_sets.hpp"
+#include "mlsls/levelset/topology.hpp"
 #include "mlsls/levelset/tracking.hpp"
 #include "mlsls/particles/particles.hpp"
 
@@ -76,9 +76,10 @@ class Simulation {
  private:
   // Stages (one file each in src/app/).
   struct TimeStep {
-    double dt;           // the step taken: stable, or cut to the time left to -end_time
-    double stable;       // before the cut (divergence control's gains use it)
-    const char* limit;   // the bound that set `stable`, for messages
+    double dt;          // the step taken: stable, or cut to the time left to -end_time
+    double stable;      // before the cut to -end_time
+    double control;     // divergence control's gain step: stable, or the speed-free bound
+    const char* limit;  // the bound that set `stable`, for messages
   };
   TimeStep compute_time_step() const;        // time_step.cpp
   void apply_prescribed_velocity(double t);  // simulation.cpp (flow/prescribed_velocity)
@@ -117,7 +118,8 @@ class Simulation {
   Vec pressure_ = nullptr;       // cell pressure
   double time_ = 0.0;
   double dt_ = 0.0;
-  double stable_dt_ = 0.0;  // dt_ before the cut to -end_time (divergence control)
+  double stable_dt_ = 0.0;   // dt_ before the cut to -end_time
+  double control_dt_ = 0.0;  // divergence control's gain step (TimeStep::control)
   PetscInt step_ = 0;
   PetscInt last_output_step_ = -1;
   PetscInt last_checkpoint_step_ = -1;

@@ -23,7 +23,7 @@ struct SceneParameters {
   ScenePreset preset = ScenePreset::four_bubbles;
   Phase ambient_phase = Phase::gas;  // phase of region 0, whatever no primitive covers
   double liquid_below = -1.0;        // m; a liquid tank below this height (last axis); <0: none
-  std::vector<double> liquid_wave;   // a,lambda: the tank's surface at height + a cos(2 pi x / lambda)
+  std::vector<double> liquid_wave;   // a,lambda: tank surface at height + a cos(2 pi x / lambda)
   std::vector<double> boxes;         // lo..., hi... per box (2*dim values each), m
   Phase box_phase = Phase::liquid;
   std::vector<double> box_velocities;  // initial velocity per box (dim values), m/s
@@ -83,6 +83,10 @@ struct Parameters {
   // tracking's own fits keep -tracking_mls_radius. Wider than the tracking's 2: the
   // curvature of moving particles is noise-limited (see flow_step.cpp).
   double curvature_mls_radius = 3.0;
+  // Smallest radius of curvature (cells) a surface-tension jump may use: |kappa| is cut to
+  // (dim - 1) / (R_min h), the curvature of the smallest sphere the topology stage keeps
+  // (-tracking_min_fragment_radius, 2.5 by default); see surface_tension.cpp.
+  double curvature_min_radius = 2.5;
   double vortex_period = 8.0;         // s; period T of the prescribed velocity (a turn)
   std::string output_dir = "output";  // output directory
   PetscInt output_every = 10;         // steps between field outputs; 0: first and last only

@@ -23,6 +23,7 @@ struct SurfaceTensionStats {
   long long interface_faces = 0;  // faces carrying a jump, all ranks
   long long one_sided = 0;        // faces where only one region's fit gave a curvature
   long long no_curvature = 0;     // faces where neither did (jump 0)
+  long long bounded = 0;          // faces whose curvature was cut to the resolvable bound
 };
 
 // Fills face_jump (a global vector of grid.face_dm()). `particles`: owned particles plus halo
@@ -31,6 +32,7 @@ struct SurfaceTensionStats {
 // on the rank count (fits in the canonical particle order).
 SurfaceTensionStats surface_tension_jumps(const Grid& grid, const TrackingParameters& tracking,
                                           const Particles& particles, const RegionTable& regions,
-                                          Vec chi, Vec phi, double surface_tension, Vec face_jump);
+                                          Vec chi, Vec phi, double surface_tension,
+                                          double max_curvature, Vec face_jump);
 
 }  // namespace mlsls
