@@ -219,10 +219,14 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
           if (!interface_crosses_cell(grid, view, i, j, k, region)) continue;
           const auto it = count.find(local * regions_key + region);
           if (it != count.end() && 2 * it->second >= t.seed_per_cell) continue;
-          refill[local * regions_key + region] = 1;
           ++stats.reseeded_cells;
+          // The cell's old particles make way only for new ones: where no seed finds a
+          // surface (at a junction, or the end of a sheet), removing them unravelled the
+          // bubbles' films a cell a step.
+          const size_t seeded_before = seeded.size();
           if (region >= region_count || !surfaces.has_particles(region)) {
             seed_cell(grid, t, view, step, i, j, k, s, region, seeded);
+            if (seeded.size() > seeded_before) refill[local * regions_key + region] = 1;
             continue;
           }
           const std::int64_t global_cell =
@@ -247,6 +251,7 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
             }
             if (inside) seeded.push_back(foot, n, region, id);
           }
+          if (seeded.size() > seeded_before) refill[local * regions_key + region] = 1;
         }
       }
   if (!refill.empty()) {

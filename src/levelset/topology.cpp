@@ -517,7 +517,12 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
   // to another region hold a slot of its region) is stale: cells outside every band keep
   // their region, so a patch whose particles were all dropped (a filament thinner than a
   // cell) would stay forever. Unless it is its region's largest, it joins the region around it.
-  std::map<std::tuple<double, int>, long long> local_bounds;  // (label, 0: boundary, 1: bound)
+  // (label, 0: boundary, 1: bound, 2: next to another gas region)
+  std::map<std::tuple<double, int>, long long> local_bounds;
+  auto is_gas = [&](long region) {
+    return region >= 0 && region < static_cast<long>(regions.size()) &&
+           regions[static_cast<size_t>(region)].phase == Phase::gas;
+  };
   {
     const LocalCopy chi_local(dm, chi, -1.0);
     const PetscScalar* slots = nullptr;
@@ -533,6 +538,14 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
       double phi = 0.0;
       if (find_regional_phi(&slots[c * kSlotDofs], static_cast<int>(own), &phi))
         ++local_bounds[{id, 1}];
+      if (is_gas(own)) {
+        bool film = false;  // next to another gas region: a film separates them
+        walk.neighbours(ijk, [&](PetscInt a, PetscInt b, PetscInt e) {
+          const long other = region_at(chi_local.values(), walk.ghosted_index(a, b, e));
+          film = film || (other != own && is_gas(other));
+        });
+        if (film) ++local_bounds[{id, 2}];
+      }
     }
     MLSLS_CALL(VecRestoreArrayRead(level_sets.global(), &slots));
     MLSLS_CALL(VecRestoreArrayRead(labels, &label));
@@ -566,6 +579,12 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
     fate.cells = cells;
     fate.unbound = unbound(id);
     fate.absorbed = fate.unbound || static_cast<double>(cells) < ball;
+    // A piece of a gas region that films bound (other gas regions around it, like the
+    // ambient pocket that four bubbles enclose) stays in its region: split off while the
+    // pinch was under way, the pocket and the ambient both claimed the sheet between them,
+    // the bubbles' particles there lost their stencils, and the four bubbles' energy rose
+    // 80% in 0.4 s (it decays 3% without the split). A gas piece in liquid still splits.
+    if (!fate.absorbed && bounds.count({id, 2}) > 0) continue;
     fates[id] = fate;
   }
   if (fates.empty()) {

@@ -100,6 +100,22 @@ TEST(Topology, RegionInTwoPiecesSplitsIntoTwoRegions) {
   }
 }
 
+TEST(Topology, GasPieceSplitsInLiquidButNotAmongFilms) {
+  // The strip cut of the test above, on a gas bubble. In liquid the two pieces are two
+  // bubbles; in a gas ambient, films bound them (a foam's cells, paper eq. 2 with k = 2) and
+  // they stay one region.
+  const std::string cut = "-scene_sphere_cuts 0.4,0,0.5,1 -scene_sphere_phase gas ";
+  const Step in_liquid = one_step(cut + "-scene_ambient_phase liquid -output_dir " +
+                                  testing::scratch_directory("split_gas_in_liquid"));
+  ASSERT_EQ(in_liquid.after.size(), 3u);
+  expect_one_event(in_liquid, TopologyEvent::Kind::split, 1, 2);
+  EXPECT_EQ(in_liquid.after[2].phase, Phase::gas);
+  const Step in_gas = one_step(cut + "-scene_ambient_phase gas -output_dir " +
+                               testing::scratch_directory("split_gas_in_gas"));
+  EXPECT_EQ(in_gas.after.size(), 2u);
+  EXPECT_TRUE(in_gas.events.empty());
+}
+
 TEST(Topology, PieceTooSmallToResolveJoinsItsSurroundings) {
   // Strip 0.33 < x < 0.37 cut out: the left cap (x < 0.33, 1.9 cells wide, 17.5 cells)
   // lies below a fragment radius of 3 cells (28 cells) and joins the ambient region.

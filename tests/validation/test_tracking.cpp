@@ -73,15 +73,11 @@ TEST(Tracking, FourTouchingRegionsRotateWithoutVacuumOrOverlap) {
           "-prescribed_velocity solid_rotation -vortex_period 6.283185307179586 -end_time 1 "
           "-max_dt 1 -output_every 0 -output_dir " +
           testing::scratch_directory("four_regions"));
-  // The ambient gas enclosed by the four disks is a piece of its own from the start: it
-  // splits off as region 5 (paper 4.2.4) and keeps the area between the disks.
-  ASSERT_EQ(r.final_volume.size(), 6u);
+  // The ambient gas the four disks enclose is a piece of its own from the start, but films
+  // bound it (gas on every side: a foam's cell), so it stays in the ambient (topology.cpp):
+  // no region is added.
+  ASSERT_EQ(r.final_volume.size(), 5u);
   for (size_t region = 1; region < 5; ++region) EXPECT_LT(relative_change(r, region), 1e-2);
-  // Its volume falls short of the exact area by the four cusps' tips, thinner than a cell
-  // (measured: -4.2%); its target, its share of the ambient's, matches what it holds.
-  const double pocket = 0.2 * 0.2 - M_PI * 0.099 * 0.099;
-  EXPECT_NEAR(r.final_volume[5], pocket, 0.05 * pocket);
-  EXPECT_NEAR(r.final_target[5], r.final_volume[5], 0.01 * r.final_volume[5]);
   EXPECT_EQ(r.worst_overlap, 0);
   EXPECT_EQ(r.worst_vacuum, 0);  // issue 4's bar, cusps included
 }
