@@ -112,13 +112,10 @@ bool region_seen_by_stencil(const SlotView& view, int region, const double x[3])
 
 // Whether the region's level set reaches the particle's interpolation stencil: every corner
 // holds a slot of it, or all but dim - 1 do and each corner without one holds a single other
-// region, of the other phase. That is the open end of a liquid-gas sheet (the single vortex's
-// tail, whose cap the particles do not resolve): dropping its end particles unravelled it a
-// cell a step (area -4.0% instead of -1.0%). Next to a junction (two other regions in the
-// corner), and at the end of a gas-gas film, which surface tension zips, the grid decides:
-// kept there, the four bubbles' energy rose 30% between t = 1 and 1.5 s.
-bool claimed_by_stencil(const SlotView& view, int region, const double x[3],
-                        const std::vector<unsigned char>& gas) {
+// region. That is the open end of a sheet between two regions (the single vortex's tail, whose
+// cap the particles do not resolve), which dropping its end particles would unravel a cell
+// a step; next to a junction (two other regions in the corner) the grid decides.
+bool claimed_by_stencil(const SlotView& view, int region, const double x[3]) {
   int base[3];
   double w[3];
   cell_centre_stencil(view, x, base, w);
@@ -131,15 +128,8 @@ bool claimed_by_stencil(const SlotView& view, int region, const double x[3],
     double phi = 0.0;
     if (find_regional_phi(cell, region, &phi)) continue;
     int others = 0;
-    bool across_phases = true;
-    for (int s = 0; s < kMaxSlots; ++s) {
-      if (cell[2 * s] == kNoRegion) continue;
-      ++others;
-      const size_t other = static_cast<size_t>(cell[2 * s]);
-      across_phases = across_phases && static_cast<size_t>(region) < gas.size() &&
-                      other < gas.size() && gas[other] != gas[static_cast<size_t>(region)];
-    }
-    if (others != 1 || !across_phases || ++missing > view.dim - 1) return false;
+    for (int s = 0; s < kMaxSlots; ++s) others += cell[2 * s] != kNoRegion;
+    if (others > 1 || ++missing > view.dim - 1) return false;
   }
   return true;
 }
@@ -177,8 +167,7 @@ bool near_closest(const RegionSurfaces& surfaces, int region, int closest, const
 
 TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, const SlotView& view,
                                 std::int64_t step, int region_count,
-                                const ParticleExchange& exchange, Particles& particles,
-                                const std::vector<unsigned char>& gas) {
+                                const ParticleExchange& exchange, Particles& particles) {
   TrackingStats stats;
   particles.resize(particles.owned);
   const double h = grid.h();
@@ -191,7 +180,7 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
   std::vector<char> keep(particles.owned, 1);
   for (size_t p = 0; p < particles.owned; ++p) {
     double x[3] = {particles.position[0][p], particles.position[1][p], particles.position[2][p]};
-    if (particles.region[p] < 0 || !claimed_by_stencil(view, particles.region[p], x, gas)) {
+    if (particles.region[p] < 0 || !claimed_by_stencil(view, particles.region[p], x)) {
       keep[p] = 0;  // the particle left its region's band: the region no longer claims it
       ++stats.lost;
       continue;
