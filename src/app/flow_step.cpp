@@ -53,7 +53,8 @@ void Simulation::solve_flow() {
     Particles with_halo = particles_;
     exchange_->exchange_halo(with_halo, std::max(tracking_halo_width(*grid_, p.tracking),
                                                  tracking_halo_width(*grid_, curvature_fit)));
-    const double max_curvature = (p.dim - 1) / (p.curvature_min_radius * grid_->h());
+    const double max_curvature =
+        resolvable_curvature(static_cast<int>(p.dim), p.curvature_min_radius, grid_->h());
     const SurfaceTensionStats jumps =
         surface_tension_jumps(*grid_, curvature_fit, with_halo, regions_, chi_, phi_,
                               p.surface_tension, max_curvature, face_jump_);

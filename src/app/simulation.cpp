@@ -149,10 +149,9 @@ void Simulation::step() {
   const double start = MPI_Wtime();
   const TimeStep time_step = compute_time_step();
   dt_ = time_step.dt;
-  stable_dt_ = time_step.stable;
   control_dt_ = time_step.control;
-  if (!(stable_dt_ > 0.0) || !std::isfinite(stable_dt_))
-    throw StepFailure("stage time_step: dt = " + std::to_string(stable_dt_) + " s from " +
+  if (!(time_step.stable > 0.0) || !std::isfinite(time_step.stable))
+    throw StepFailure("stage time_step: dt = " + std::to_string(time_step.stable) + " s from " +
                       time_step.limit + " (check the densities, -surface_tension and -gravity)");
   if (!(dt_ > 0.0))
     throw RunError("step " + std::to_string(step_ + 1) +

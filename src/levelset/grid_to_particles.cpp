@@ -139,6 +139,39 @@ bool near_closest(const RegionSurfaces& surfaces, int region, int closest, const
   return d2 <= h * h && agreement >= kNormalAgreement;
 }
 
+// Reseeding of one (cell, region) from the region's MLS surface: the feet (Algorithm 1) of
+// n_seed random points of the cell, shifted by the correction like the other particles,
+// where they lie near the particles fitted and inside the cell.
+void seed_on_mls_surface(const Grid& grid, const TrackingParameters& t, const SlotView& view,
+                         const RegionSurfaces& surfaces, std::int64_t step, PetscInt i, PetscInt j,
+                         PetscInt k, int slot, int region, Particles& seeded) {
+  const double h = grid.h();
+  const std::int64_t total_cells =
+      static_cast<std::int64_t>(grid.cells()[0]) * grid.cells()[1] * grid.cells()[2];
+  const std::int64_t global_cell =
+      i + grid.cells()[0] * (j + static_cast<std::int64_t>(grid.cells()[1]) * k);
+  const std::array<double, 3> centre = grid.cell_centre(i, j, k);
+  for (int q = 0; q < t.seed_per_cell; ++q) {
+    const std::int64_t id = seed_id(step, global_cell, slot, q, total_cells);
+    double x[3], n[3] = {0, 0, 0};
+    random_point_in_cell(id, centre, h, grid.dim(), x);
+    double foot[3] = {x[0], x[1], x[2]};
+    int closest = -1;
+    const bool ok = mls_foot(surfaces, grid.dim(), region, x, foot, n, &closest) &&
+                    near_closest(surfaces, region, closest, foot, n, grid.dim(), h);
+    if (!ok) continue;
+    const double raw_correction = interpolate_correction(view, foot);
+    if (std::fabs(raw_correction) > kDisagreementLimit * h) continue;  // see grid_to_particles
+    const double m = std::clamp(raw_correction, -0.1 * h, 0.1 * h);
+    bool inside = true;
+    for (int d = 0; d < grid.dim(); ++d) {
+      foot[d] += m * n[d];
+      inside = inside && std::fabs(foot[d] - centre[d]) <= 0.5 * h;
+    }
+    if (inside) seeded.push_back(foot, n, region, id);
+  }
+}
+
 }  // namespace
 
 TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, const SlotView& view,
@@ -202,8 +235,6 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
     ++count[owned_cell_of(grid, particles, p) * regions_key + particles.region[p]];
   std::unordered_map<std::int64_t, char> refill;
   Particles seeded;
-  const std::int64_t total_cells =
-      static_cast<std::int64_t>(grid.cells()[0]) * grid.cells()[1] * grid.cells()[2];
   std::int64_t local = 0;
   for (PetscInt k = r.begin[2]; k < r.end[2]; ++k)
     for (PetscInt j = r.begin[1]; j < r.end[1]; ++j)
@@ -224,33 +255,10 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
           // surface (at a junction, or the end of a sheet), removing them unravelled the
           // bubbles' films a cell a step.
           const size_t seeded_before = seeded.size();
-          if (region >= region_count || !surfaces.has_particles(region)) {
+          if (region >= region_count || !surfaces.has_particles(region))
             seed_cell(grid, t, view, step, i, j, k, s, region, seeded);
-            if (seeded.size() > seeded_before) refill[local * regions_key + region] = 1;
-            continue;
-          }
-          const std::int64_t global_cell =
-              i + grid.cells()[0] * (j + static_cast<std::int64_t>(grid.cells()[1]) * k);
-          const std::array<double, 3> centre = grid.cell_centre(i, j, k);
-          for (int q = 0; q < t.seed_per_cell; ++q) {
-            const std::int64_t id = seed_id(step, global_cell, s, q, total_cells);
-            double x[3], n[3] = {0, 0, 0};
-            random_point_in_cell(id, centre, h, grid.dim(), x);
-            double foot[3] = {x[0], x[1], x[2]};
-            int closest = -1;
-            const bool ok = mls_foot(surfaces, grid.dim(), region, x, foot, n, &closest) &&
-                            near_closest(surfaces, region, closest, foot, n, grid.dim(), h);
-            if (!ok) continue;
-            const double raw_correction = interpolate_correction(view, foot);
-            if (std::fabs(raw_correction) > kDisagreementLimit * h) continue;  // as above
-            const double m = std::clamp(raw_correction, -0.1 * h, 0.1 * h);
-            bool inside = true;
-            for (int d = 0; d < grid.dim(); ++d) {
-              foot[d] += m * n[d];
-              inside = inside && std::fabs(foot[d] - centre[d]) <= 0.5 * h;
-            }
-            if (inside) seeded.push_back(foot, n, region, id);
-          }
+          else
+            seed_on_mls_surface(grid, t, view, surfaces, step, i, j, k, s, region, seeded);
           if (seeded.size() > seeded_before) refill[local * regions_key + region] = 1;
         }
       }

@@ -79,13 +79,18 @@ class CellWalker {
         }
   }
   // Whether a cell of the 3^dim neighbourhood of (i, j, k) in the ghosted `chi` holds a region
-  // other than `own`.
-  bool touches_other_region(const PetscScalar* chi, const PetscInt ijk[3], long own) const {
-    bool touches = false;
+  // r with pred(r).
+  template <typename Pred>
+  bool any_neighbour_region(const PetscScalar* chi, const PetscInt ijk[3], Pred pred) const {
+    bool found = false;
     neighbours(ijk, [&](PetscInt a, PetscInt b, PetscInt e) {
-      touches = touches || std::lround(PetscRealPart(chi[ghosted_index(a, b, e)])) != own;
+      found = found || pred(std::lround(PetscRealPart(chi[ghosted_index(a, b, e)])));
     });
-    return touches;
+    return found;
+  }
+  // ... a region other than `own`.
+  bool touches_other_region(const PetscScalar* chi, const PetscInt ijk[3], long own) const {
+    return any_neighbour_region(chi, ijk, [own](long region) { return region != own; });
   }
 
  private:
@@ -97,6 +102,12 @@ class CellWalker {
 
 long region_at(const PetscScalar* values, PetscInt index) {
   return std::lround(PetscRealPart(values[index]));
+}
+
+// Whether `region` is a row of the table with that phase.
+bool has_phase(const RegionTable& regions, long region, Phase phase) {
+  return region >= 0 && region < static_cast<long>(regions.size()) &&
+         regions[static_cast<size_t>(region)].phase == phase;
 }
 
 // Union-find over the owned cells.
@@ -240,9 +251,7 @@ void merge_touching_liquids(const Grid& grid, const CellWalker& walk, RegionTabl
                             TopologyStats& stats) {
   const DM dm = grid.cell_dm();
   const PetscInt n = walk.count();
-  auto liquid = [&](long r) {
-    return r >= 0 && r < static_cast<long>(regions.size()) && regions[r].phase == Phase::liquid;
-  };
+  auto liquid = [&](long r) { return has_phase(regions, r, Phase::liquid); };
   std::map<std::tuple<long, long>, long long> local_pairs;
   {
     const LocalCopy chi_local(dm, chi, -1.0);
@@ -519,10 +528,7 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
   // cell) would stay forever. Unless it is its region's largest, it joins the region around it.
   // (label, 0: boundary, 1: bound, 2: next to another gas region)
   std::map<std::tuple<double, int>, long long> local_bounds;
-  auto is_gas = [&](long region) {
-    return region >= 0 && region < static_cast<long>(regions.size()) &&
-           regions[static_cast<size_t>(region)].phase == Phase::gas;
-  };
+  auto is_gas = [&](long region) { return has_phase(regions, region, Phase::gas); };
   {
     const LocalCopy chi_local(dm, chi, -1.0);
     const PetscScalar* slots = nullptr;
@@ -538,14 +544,11 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
       double phi = 0.0;
       if (find_regional_phi(&slots[c * kSlotDofs], static_cast<int>(own), &phi))
         ++local_bounds[{id, 1}];
-      if (is_gas(own)) {
-        bool film = false;  // next to another gas region: a film separates them
-        walk.neighbours(ijk, [&](PetscInt a, PetscInt b, PetscInt e) {
-          const long other = region_at(chi_local.values(), walk.ghosted_index(a, b, e));
-          film = film || (other != own && is_gas(other));
-        });
-        if (film) ++local_bounds[{id, 2}];
-      }
+      // Next to another gas region: a film separates them.
+      if (is_gas(own) && walk.any_neighbour_region(chi_local.values(), ijk, [&](long other) {
+            return other != own && is_gas(other);
+          }))
+        ++local_bounds[{id, 2}];
     }
     MLSLS_CALL(VecRestoreArrayRead(level_sets.global(), &slots));
     MLSLS_CALL(VecRestoreArrayRead(labels, &label));

@@ -52,7 +52,7 @@ DropResult static_drop(int dim) {
   DropResult result;
   result.stats = surface_tension_jumps(grid, p.tracking, particles, simulation.regions(),
                                        simulation.chi(), simulation.phi(), gamma,
-                                       (dim - 1) / (p.curvature_min_radius * h), jump);
+                                       resolvable_curvature(dim, p.curvature_min_radius, h), jump);
   compute_face_density(grid, simulation.phi(), simulation.chi(), simulation.regions().densities(),
                        density);
   MLSLS_CALL(VecSet(velocity, 0.0));
@@ -130,7 +130,7 @@ TEST(SurfaceTension, CornerCurvatureIsBoundedByTheSmallestResolvedRadius) {
     MLSLS_CALL(VecNorm(jump, NORM_INFINITY, &largest));
     return largest;
   };
-  const double bound = 1.0 / (p.curvature_min_radius * grid.h());
+  const double bound = resolvable_curvature(2, p.curvature_min_radius, grid.h());
   SurfaceTensionStats free_stats, bounded_stats;
   const double free = largest_jump(1e300, &free_stats);
   const double bounded = largest_jump(bound, &bounded_stats);

@@ -118,7 +118,6 @@ class Simulation {
   Vec pressure_ = nullptr;       // cell pressure
   double time_ = 0.0;
   double dt_ = 0.0;
-  double stable_dt_ = 0.0;   // dt_ before the cut to -end_time
   double control_dt_ = 0.0;  // divergence control's gain step (TimeStep::control)
   PetscInt step_ = 0;
   PetscInt last_output_step_ = -1;

@@ -26,6 +26,12 @@ struct SurfaceTensionStats {
   long long bounded = 0;          // faces whose curvature was cut to the resolvable bound
 };
 
+// The tightest curvature a jump may carry, (dim - 1) / (R_min h): the smallest sphere the
+// grid resolves (-curvature_min_radius R_min, in cells).
+inline double resolvable_curvature(int dim, double min_radius_cells, double h) {
+  return (dim - 1) / (min_radius_cells * h);
+}
+
 // Fills face_jump (a global vector of grid.face_dm()). `particles`: owned particles plus halo
 // copies within tracking_halo_width of this rank (their normals from particles_to_grid); chi
 // and phi: global cell vectors (chi_G, phi_G <= 0). Collective; the result does not depend
