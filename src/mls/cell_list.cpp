@@ -64,9 +64,12 @@ void CellList::build_around_particles(int dim, double cell_size, const ParticleV
   }
   double origin[3] = {0.0, 0.0, 0.0};
   int cell_count[3] = {1, 1, 1};
+  // The cells lie on one lattice anchored at 0, whatever particles this rank holds: every
+  // rank then visits a particle's neighbours in the same order (by cell, then index) and
+  // the MLS sums agree bitwise, so results do not depend on the rank count.
   for (int d = 0; d < dim; ++d) {
-    origin[d] = low[d] - cell_size;
-    cell_count[d] = static_cast<int>(std::ceil((high[d] - low[d]) / cell_size)) + 2;
+    origin[d] = (std::floor(low[d] / cell_size) - 1.0) * cell_size;
+    cell_count[d] = static_cast<int>(std::ceil((high[d] - origin[d]) / cell_size)) + 1;
   }
   build(dim, origin, cell_size, cell_count, particles);
 }
