@@ -110,6 +110,40 @@ bool region_seen_by_stencil(const SlotView& view, int region, const double x[3])
   return inside && outside;
 }
 
+// Whether the region's level set reaches the particle's interpolation stencil: every corner
+// holds a slot of it, or all but dim - 1 do and each corner without one holds a single other
+// region, of the other phase. That is the open end of a liquid-gas sheet (the single vortex's
+// tail, whose cap the particles do not resolve): dropping its end particles unravelled it a
+// cell a step (area -4.0% instead of -1.0%). Next to a junction (two other regions in the
+// corner), and at the end of a gas-gas film, which surface tension zips, the grid decides:
+// kept there, the four bubbles' energy rose 30% between t = 1 and 1.5 s.
+bool claimed_by_stencil(const SlotView& view, int region, const double x[3],
+                        const std::vector<unsigned char>& gas) {
+  int base[3];
+  double w[3];
+  cell_centre_stencil(view, x, base, w);
+  const int corners = view.dim == 3 ? 8 : 4;
+  int missing = 0;
+  for (int c = 0; c < corners; ++c) {
+    const int i = base[0] + (c & 1), j = base[1] + ((c >> 1) & 1), k = base[2] + ((c >> 2) & 1);
+    if (!view.contains(i, j, k)) return false;
+    const double* cell = view.cell(i, j, k);
+    double phi = 0.0;
+    if (find_regional_phi(cell, region, &phi)) continue;
+    int others = 0;
+    bool across_phases = true;
+    for (int s = 0; s < kMaxSlots; ++s) {
+      if (cell[2 * s] == kNoRegion) continue;
+      ++others;
+      const size_t other = static_cast<size_t>(cell[2 * s]);
+      across_phases = across_phases && static_cast<size_t>(region) < gas.size() &&
+                      other < gas.size() && gas[other] != gas[static_cast<size_t>(region)];
+    }
+    if (others != 1 || !across_phases || ++missing > view.dim - 1) return false;
+  }
+  return true;
+}
+
 // Algorithm 1 at x on `region`'s particles in either dimension: the foot x_proj, its normal
 // and the closest particle; false when no fit passes there.
 bool mls_foot(const RegionSurfaces& surfaces, int dim, int region, const double x[3],
@@ -176,7 +210,8 @@ void seed_on_mls_surface(const Grid& grid, const TrackingParameters& t, const Sl
 
 TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, const SlotView& view,
                                 std::int64_t step, int region_count,
-                                const ParticleExchange& exchange, Particles& particles) {
+                                const ParticleExchange& exchange, Particles& particles,
+                                const std::vector<unsigned char>& gas) {
   TrackingStats stats;
   particles.resize(particles.owned);
   const double h = grid.h();
@@ -189,9 +224,7 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
   std::vector<char> keep(particles.owned, 1);
   for (size_t p = 0; p < particles.owned; ++p) {
     double x[3] = {particles.position[0][p], particles.position[1][p], particles.position[2][p]};
-    double phi = 0.0, g[3] = {0, 0, 0};
-    if (particles.region[p] < 0 ||
-        !interpolate_regional_phi(view, particles.region[p], x, &phi, g)) {
+    if (particles.region[p] < 0 || !claimed_by_stencil(view, particles.region[p], x, gas)) {
       keep[p] = 0;  // the particle left its region's band: the region no longer claims it
       ++stats.lost;
       continue;

@@ -8,6 +8,7 @@
 #include <petscvec.h>
 
 #include <cstdint>
+#include <vector>
 
 #include "mlsls/core/parameters.hpp"
 #include "mlsls/grid/grid.hpp"
@@ -81,9 +82,11 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& trac
 
 // Moves particles onto the corrected phi_i = 0 (eq. 4, see the file), reseeds
 // thin cells and removes crowded particles (paper 4.2.3). Leaves owned particles only.
+// gas[r]: whether region r is gas (which sheet ends keep their particles: see the file).
 TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& tracking,
                                 const SlotView& view, std::int64_t step, int region_count,
-                                const ParticleExchange& exchange, Particles& particles);
+                                const ParticleExchange& exchange, Particles& particles,
+                                const std::vector<unsigned char>& gas);
 
 // Moves every owned particle to the foot of its region's MLS surface (Algorithm 1 at the
 // particle), `passes` times. Seeded particles lie on the (bi/tri)linear interpolant of the
