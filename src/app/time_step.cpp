@@ -13,21 +13,31 @@ namespace mlsls {
 Simulation::TimeStep Simulation::compute_time_step() const {
   const Parameters& p = parameters_;
   double max_speed = 0.0;
-  if (p.prescribed_velocity != PrescribedVelocity::none) {
-    // The field at the start of the step bounds the speed of this step closely enough.
-    double speed = 0.0;
-    MLSLS_CALL(VecNorm(face_velocity_, NORM_INFINITY, &speed));
-    max_speed = speed;
-    if (max_speed == 0.0) {
-      // First step of a prescribed run: evaluate the field once to know its speed.
-      Vec probe = nullptr;
-      MLSLS_CALL(VecDuplicate(face_velocity_, &probe));
-      set_prescribed_velocity(*grid_, p, time_, probe);
-      MLSLS_CALL(VecNorm(probe, NORM_INFINITY, &max_speed));
-      MLSLS_CALL(VecDestroy(&probe));
-    }
-  } else {
+  if (p.prescribed_velocity == PrescribedVelocity::none) {
     MLSLS_CALL(VecNorm(face_velocity_, NORM_INFINITY, &max_speed));
+  } else {
+    // The speed over the whole step, not at its start: the vortex and deformation fields
+    // scale with cos(pi t / T) and vanish at t = T / 2, where a step sized by the field at its
+    // start took -max_dt (the single vortex at 256^2 moved 54 cells in that one step and tore
+    // the spiral apart). The field at the step's middle and end can only shorten the step, and
+    // each shorter one is checked again.
+    Vec probe = nullptr;
+    MLSLS_CALL(VecDuplicate(face_velocity_, &probe));
+    auto speed_at = [&](double t) {
+      set_prescribed_velocity(*grid_, p, t, probe);
+      double speed = 0.0;
+      MLSLS_CALL(VecNorm(probe, NORM_INFINITY, &speed));
+      return speed;
+    };
+    max_speed = speed_at(time_);
+    for (int pass = 0; pass < 8; ++pass) {
+      double step = std::min(p.max_dt, p.end_time - time_);
+      if (max_speed > 0.0) step = std::min(step, p.cfl * grid_->h() / max_speed);
+      const double later = std::max(speed_at(time_ + 0.5 * step), speed_at(time_ + step));
+      if (later <= max_speed) break;
+      max_speed = later;
+    }
+    MLSLS_CALL(VecDestroy(&probe));
   }
   double dt = p.max_dt;
   const char* binding = "-max_dt";
