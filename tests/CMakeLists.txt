@@ -46,6 +46,9 @@ mlsls_add_mpi_test(test_topology SOURCES validation/test_topology.cpp)
 # Zalesak's disk runs inputs/validation/zalesak.opts from the source tree.
 mlsls_add_mpi_test(test_zalesak SOURCES validation/test_zalesak.cpp)
 target_compile_definitions(test_zalesak PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The single vortex runs inputs/validation/single_vortex.opts (T = 8, 128^2) likewise.
+mlsls_add_mpi_test(test_single_vortex SOURCES validation/test_single_vortex.cpp)
+target_compile_definitions(test_single_vortex PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The program as a user runs it: bad input must fail with a message naming the cause.
 add_subdirectory(cli)

@@ -359,6 +359,45 @@ void merge_touching_liquids(const Grid& grid, const CellWalker& walk, RegionTabl
   }
 }
 
+// Per owned cell, how many particles of the cell's own region (chi) lie in the cells within
+// `reach` of it (reach <= the ghost width): each rank adds its particles into its ghosted
+// copy and the ghosts are summed into their owners, so the counts do not depend on the rank
+// count.
+void count_particles_of_own_region(const Grid& grid, Vec chi, const Particles& particles,
+                                   int reach, Vec counts) {
+  const DM dm = grid.cell_dm();
+  const ArrayBox box = ghosted_box(dm, grid.dim());
+  const LocalCopy chi_local(dm, chi, -1.0);
+  Vec local = nullptr;
+  MLSLS_CALL(DMGetLocalVector(dm, &local));
+  MLSLS_CALL(VecSet(local, 0.0));
+  PetscScalar* added = nullptr;
+  MLSLS_CALL(VecGetArray(local, &added));
+  const int reach_z = grid.dim() == 3 ? reach : 0;
+  for (size_t p = 0; p < particles.owned; ++p) {
+    PetscInt c[3] = {0, 0, 0};
+    for (int d = 0; d < grid.dim(); ++d)
+      c[d] = static_cast<PetscInt>(
+          std::floor((particles.position[d][p] - grid.lower()[d]) / grid.h()));
+    for (int dk = -reach_z; dk <= reach_z; ++dk)
+      for (int dj = -reach; dj <= reach; ++dj)
+        for (int di = -reach; di <= reach; ++di) {
+          const PetscInt i = c[0] + di, j = c[1] + dj, k = c[2] + dk;
+          if (i < box.start[0] || j < box.start[1] || k < box.start[2] ||
+              i >= box.start[0] + box.size[0] || j >= box.start[1] + box.size[1] ||
+              k >= box.start[2] + box.size[2])
+            continue;
+          const PetscInt at = box.index(i, j, k);
+          if (region_at(chi_local.values(), at) == particles.region[p]) added[at] += 1.0;
+        }
+  }
+  MLSLS_CALL(VecRestoreArray(local, &added));
+  MLSLS_CALL(VecSet(counts, 0.0));
+  MLSLS_CALL(DMLocalToGlobalBegin(dm, local, ADD_VALUES, counts));
+  MLSLS_CALL(DMLocalToGlobalEnd(dm, local, ADD_VALUES, counts));
+  MLSLS_CALL(DMRestoreLocalVector(dm, &local));
+}
+
 // Cells of a region that its particles no longer bound (grid_to_particles drops the particles
 // of a filament thinner than a cell, while cells beyond every band keep their region): a cell
 // of region r touching another region holds a slot of r wherever r's particles are near, so
@@ -366,14 +405,21 @@ void merge_touching_liquids(const Grid& grid, const CellWalker& walk, RegionTabl
 // it through such cells (a dropped band is at most that deep). Stale cells then take, from
 // the outside in, the other region most of their settled neighbours hold (ties to the
 // smaller) unless that region's own phi puts the cell outside it, else they stay: a gap in
-// a live band stays as it is, a dead filament's cells go to the region around them. No
-// particle is touched: r has none near a cell without a slot of r.
+// a live band stays as it is, a dead filament's cells go to the region around them. Only
+// neighbours holding a slot of their own region vote, and within two cells of r's particles
+// (where a cell lacks r's slot because the fits skip the cells beyond the open end of a
+// particle curve, not because r is gone) the other region needs its own phi to put the cell
+// inside it: ahead of the single vortex's tail the ambient's cells went to the slotless
+// liquid, a blob of 100 cells in 5 steps. No particle is touched.
 long long dissolve_unbound_cells(const Grid& grid, const CellWalker& walk,
                                  const TrackingParameters& tracking, Vec chi,
-                                 RegionalLevelSets& level_sets) {
+                                 RegionalLevelSets& level_sets, const Particles& particles) {
   const DM dm = grid.cell_dm();
   const PetscInt n = walk.count();
   std::vector<char> unbound(static_cast<size_t>(n), 0);
+  Vec near_own = nullptr;  // particles of the cell's own region within two cells
+  MLSLS_CALL(DMGetGlobalVector(dm, &near_own));
+  count_particles_of_own_region(grid, chi, particles, 2, near_own);
   Vec stale = nullptr;  // the cell's region while stale, -1 otherwise
   MLSLS_CALL(DMGetGlobalVector(dm, &stale));
   {
@@ -428,7 +474,10 @@ long long dissolve_unbound_cells(const Grid& grid, const CellWalker& walk,
   // Peel: each round, stale cells next to settled ones take their majority.
   long long changed_cells = 0;
   const PetscScalar* slots = nullptr;
+  const PetscScalar* near = nullptr;
   MLSLS_CALL(VecGetArrayRead(level_sets.global(), &slots));
+  MLSLS_CALL(VecGetArrayRead(near_own, &near));
+  const SlotView slot_view = level_sets.view();  // ghosted, as of the last update
   for (;;) {
     std::vector<std::pair<PetscInt, double>> settled;
     {
@@ -444,16 +493,21 @@ long long dissolve_unbound_cells(const Grid& grid, const CellWalker& walk,
         walk.neighbours(ijk, [&](PetscInt a, PetscInt b, PetscInt e) {
           const PetscInt g = walk.ghosted_index(a, b, e);
           const long other = region_at(chi_local.values(), g);
-          if (other >= 0 && region_at(ghosts.values(), g) < 0) ++votes[other];
+          const int ia = static_cast<int>(a), ib = static_cast<int>(b), ie = static_cast<int>(e);
+          double other_phi = 0.0;
+          if (other >= 0 && region_at(ghosts.values(), g) < 0 && slot_view.contains(ia, ib, ie) &&
+              find_regional_phi(slot_view.cell(ia, ib, ie), static_cast<int>(other), &other_phi))
+            ++votes[other];
         });
         // Another region only where its own level set does not put the cell outside it.
         long best = -1;
         int most = 0;
         for (const auto& [region, count] : votes) {
           double phi = 0.0;
-          if (region == own ||
-              (find_regional_phi(&slots[c * kSlotDofs], static_cast<int>(region), &phi) &&
-               phi > 0.0))
+          const bool has_phi =
+              find_regional_phi(&slots[c * kSlotDofs], static_cast<int>(region), &phi);
+          if (region == own || (has_phi && phi > 0.0) ||
+              (!has_phi && PetscRealPart(near[c]) > 0.0))
             continue;
           if (count > most) best = region, most = count;
         }
@@ -476,7 +530,9 @@ long long dissolve_unbound_cells(const Grid& grid, const CellWalker& walk,
     MLSLS_CALL(VecRestoreArray(stale, &out));
     MLSLS_CALL(VecRestoreArray(chi, &chi_array));
   }
+  MLSLS_CALL(VecRestoreArrayRead(near_own, &near));
   MLSLS_CALL(VecRestoreArrayRead(level_sets.global(), &slots));
+  MLSLS_CALL(DMRestoreGlobalVector(dm, &near_own));
   MLSLS_CALL(DMRestoreGlobalVector(dm, &stale));
   MLSLS_CALL(MPI_Allreduce(MPI_IN_PLACE, &changed_cells, 1, MPI_LONG_LONG, MPI_SUM, grid.comm()));
   return changed_cells;
@@ -509,7 +565,7 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
   const CellWalker walk(grid);
   const PetscInt n = walk.count();
   merge_touching_liquids(grid, walk, regions, chi, level_sets, particles, stats);
-  stats.unbound_cells = dissolve_unbound_cells(grid, walk, tracking, chi, level_sets);
+  stats.unbound_cells = dissolve_unbound_cells(grid, walk, tracking, chi, level_sets, particles);
   Vec labels = label_components(grid, walk, chi);
 
   // Size of every component, then the pieces that are not their region's largest.

@@ -7,6 +7,8 @@
 #include <cstdio>
 
 #include "mlsls/app/simulation.hpp"
+#include "mlsls/core/error.hpp"
+#include "mlsls/flow/prescribed_velocity.hpp"
 #include "support/test_support.hpp"
 
 namespace mlsls {
@@ -100,6 +102,43 @@ TEST(Tracking, SingleVortexEarlyStretchKeepsAreaOnAnyRankCount) {
       worst = std::max(worst, std::fabs(serial.phi[c] - parallel.phi[c]));
     EXPECT_LT(worst, 1e-12);  // round-off: the fits see the same particles in the same order
   }
+}
+
+TEST(Tracking, PrescribedStepsKeepTheCflThroughTheReversal) {
+  // LeVeque's vortex scales with cos(pi t / T) and stops at t = T / 2: a step sized by the
+  // field at its start took -max_dt there (CFL 54 at 256^2). Every step must keep
+  // max |u| dt / h <= CFL over its whole span (sampled at 16 times; 2% for what falls
+  // between the samples the step size is checked at).
+  const std::string options =
+      "-grid_cells 32 -scene primitives -scene_spheres 0.5,0.75,0.15 -scene_sphere_phase liquid "
+      "-prescribed_velocity single_vortex -vortex_period 2 -end_time 1.5 -max_dt 1 -cfl 0.5 "
+      "-output_every 0 -output_dir " +
+      testing::scratch_directory("reversal");
+  const Parameters p = testing::parameters_from(options);
+  Simulation simulation(PETSC_COMM_WORLD, p);
+  simulation.initialize();
+  Vec field = nullptr;
+  MLSLS_CALL(VecDuplicate(simulation.face_velocity(), &field));
+  double worst = 0.0;
+  int steps = 0;
+  bool crossed = false;
+  while (simulation.time() < p.end_time - 1e-12 && steps < 10000) {
+    const double start = simulation.time();
+    simulation.step();
+    ++steps;
+    const double dt = simulation.time() - start;
+    crossed = crossed || (start < 1.0 && simulation.time() >= 1.0);
+    for (int s = 0; s <= 16; ++s) {
+      set_prescribed_velocity(simulation.grid(), p, start + dt * s / 16.0, field);
+      double speed = 0.0;
+      MLSLS_CALL(VecNorm(field, NORM_INFINITY, &speed));
+      worst = std::max(worst, speed * dt / simulation.grid().h());
+    }
+  }
+  MLSLS_CALL(VecDestroy(&field));
+  EXPECT_TRUE(crossed);
+  EXPECT_LE(worst, 1.02 * p.cfl);
+  EXPECT_LT(steps, 10000);
 }
 
 TEST(Tracking, EnrightDeformationEarlyKeepsVolumeOnAnyRankCount) {
