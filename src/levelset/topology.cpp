@@ -405,15 +405,20 @@ void count_particles_of_own_region(const Grid& grid, Vec chi, const Particles& p
 // it through such cells (a dropped band is at most that deep). Stale cells then take, from
 // the outside in, the other region most of their settled neighbours hold (ties to the
 // smaller) unless that region's own phi puts the cell outside it, else they stay: a gap in
-// a live band stays as it is, a dead filament's cells go to the region around them. Only
-// neighbours holding a slot of their own region vote, and within two cells of r's particles
-// (where a cell lacks r's slot because the fits skip the cells beyond the open end of a
-// particle curve, not because r is gone) the other region needs its own phi to put the cell
-// inside it: ahead of the single vortex's tail the ambient's cells went to the slotless
-// liquid, a blob of 100 cells in 5 steps. No particle is touched.
+// a live band stays as it is, a dead filament's cells go to the region around them. Across
+// phases only neighbours holding a slot of their own region vote, and within two cells of r's
+// particles (where a cell lacks r's slot because the fits skip the cells beyond the open end
+// of a particle curve, not because r is gone) the other region needs its own phi to put the
+// cell inside it: ahead of the single vortex's tail the ambient's cells went to the slotless
+// liquid, a blob of 100 cells in 5 steps. Between gas regions (films) the rule stays as it
+// was: with it, the four bubbles' energy doubled by t = 1.5 s. No particle is touched.
 long long dissolve_unbound_cells(const Grid& grid, const CellWalker& walk,
                                  const TrackingParameters& tracking, Vec chi,
-                                 RegionalLevelSets& level_sets, const Particles& particles) {
+                                 RegionalLevelSets& level_sets, const Particles& particles,
+                                 const RegionTable& regions) {
+  auto same_phase = [&](long a, long b) {
+    return regions[static_cast<size_t>(a)].phase == regions[static_cast<size_t>(b)].phase;
+  };
   const DM dm = grid.cell_dm();
   const PetscInt n = walk.count();
   std::vector<char> unbound(static_cast<size_t>(n), 0);
@@ -495,8 +500,11 @@ long long dissolve_unbound_cells(const Grid& grid, const CellWalker& walk,
           const long other = region_at(chi_local.values(), g);
           const int ia = static_cast<int>(a), ib = static_cast<int>(b), ie = static_cast<int>(e);
           double other_phi = 0.0;
-          if (other >= 0 && region_at(ghosts.values(), g) < 0 && slot_view.contains(ia, ib, ie) &&
-              find_regional_phi(slot_view.cell(ia, ib, ie), static_cast<int>(other), &other_phi))
+          if (other >= 0 && region_at(ghosts.values(), g) < 0 &&
+              (same_phase(own, other) ||
+               (slot_view.contains(ia, ib, ie) &&
+                find_regional_phi(slot_view.cell(ia, ib, ie), static_cast<int>(other),
+                                  &other_phi))))
             ++votes[other];
         });
         // Another region only where its own level set does not put the cell outside it.
@@ -507,7 +515,7 @@ long long dissolve_unbound_cells(const Grid& grid, const CellWalker& walk,
           const bool has_phi =
               find_regional_phi(&slots[c * kSlotDofs], static_cast<int>(region), &phi);
           if (region == own || (has_phi && phi > 0.0) ||
-              (!has_phi && PetscRealPart(near[c]) > 0.0))
+              (!has_phi && PetscRealPart(near[c]) > 0.0 && !same_phase(own, region)))
             continue;
           if (count > most) best = region, most = count;
         }
@@ -565,7 +573,7 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
   const CellWalker walk(grid);
   const PetscInt n = walk.count();
   merge_touching_liquids(grid, walk, regions, chi, level_sets, particles, stats);
-  stats.unbound_cells = dissolve_unbound_cells(grid, walk, tracking, chi, level_sets, particles);
+  stats.unbound_cells = dissolve_unbound_cells(grid, walk, tracking, chi, level_sets, particles, regions);
   Vec labels = label_components(grid, walk, chi);
 
   // Size of every component, then the pieces that are not their region's largest.
