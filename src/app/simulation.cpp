@@ -204,11 +204,8 @@ void Simulation::track_interfaces() {
   start = MPI_Wtime();
   // 4.2.3: particles back onto the grid's interface, reseeded.
   MLSLS_CALL(PetscLogStagePush(stage_grid_to_particles_));
-  std::vector<unsigned char> gas(regions_.size(), 0);
-  for (size_t r = 0; r < regions_.size(); ++r) gas[r] = regions_[r].phase == Phase::gas;
-  const TrackingStats correction =
-      grid_to_particles(*grid_, t, level_sets_->view(), step_ + 1,
-                        static_cast<int>(regions_.size()), *exchange_, particles_, gas);
+  const TrackingStats correction = grid_to_particles(*grid_, t, level_sets_->view(), step_ + 1,
+                                                     regions_, *exchange_, particles_);
   tracking_stats_.particles = correction.particles;
   tracking_stats_.reseeded_cells = correction.reseeded_cells;
   tracking_stats_.removed = correction.removed;

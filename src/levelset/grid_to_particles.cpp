@@ -118,7 +118,10 @@ bool region_seen_by_stencil(const SlotView& view, int region, const double x[3])
 // corner), and at the end of a gas-gas film, which surface tension zips, the grid decides:
 // kept there, the four bubbles' energy rose 30% between t = 1 and 1.5 s.
 bool claimed_by_stencil(const SlotView& view, int region, const double x[3],
-                        const std::vector<unsigned char>& gas) {
+                        const RegionTable& regions) {
+  const Phase other_phase =
+      has_phase(regions, region, Phase::gas) ? Phase::liquid : Phase::gas;
+  const bool known = region < static_cast<int>(regions.size());
   int base[3];
   double w[3];
   cell_centre_stencil(view, x, base, w);
@@ -135,9 +138,8 @@ bool claimed_by_stencil(const SlotView& view, int region, const double x[3],
     for (int s = 0; s < kMaxSlots; ++s) {
       if (cell[2 * s] == kNoRegion) continue;
       ++others;
-      const size_t other = static_cast<size_t>(cell[2 * s]);
-      across_phases = across_phases && static_cast<size_t>(region) < gas.size() &&
-                      other < gas.size() && gas[other] != gas[static_cast<size_t>(region)];
+      across_phases =
+          across_phases && known && has_phase(regions, std::lround(cell[2 * s]), other_phase);
     }
     if (others != 1 || !across_phases || ++missing > view.dim - 1) return false;
   }
@@ -209,9 +211,9 @@ void seed_on_mls_surface(const Grid& grid, const TrackingParameters& t, const Sl
 }  // namespace
 
 TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, const SlotView& view,
-                                std::int64_t step, int region_count,
-                                const ParticleExchange& exchange, Particles& particles,
-                                const std::vector<unsigned char>& gas) {
+                                std::int64_t step, const RegionTable& regions,
+                                const ParticleExchange& exchange, Particles& particles) {
+  const int region_count = static_cast<int>(regions.size());
   TrackingStats stats;
   particles.resize(particles.owned);
   const double h = grid.h();
@@ -224,7 +226,7 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
   std::vector<char> keep(particles.owned, 1);
   for (size_t p = 0; p < particles.owned; ++p) {
     double x[3] = {particles.position[0][p], particles.position[1][p], particles.position[2][p]};
-    if (particles.region[p] < 0 || !claimed_by_stencil(view, particles.region[p], x, gas)) {
+    if (particles.region[p] < 0 || !claimed_by_stencil(view, particles.region[p], x, regions)) {
       keep[p] = 0;  // the particle left its region's band: the region no longer claims it
       ++stats.lost;
       continue;

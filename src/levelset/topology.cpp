@@ -104,10 +104,14 @@ long region_at(const PetscScalar* values, PetscInt index) {
   return std::lround(PetscRealPart(values[index]));
 }
 
-// Whether `region` is a row of the table with that phase.
-bool has_phase(const RegionTable& regions, long region, Phase phase) {
-  return region >= 0 && region < static_cast<long>(regions.size()) &&
-         regions[static_cast<size_t>(region)].phase == phase;
+// The owned cell holding owned particle p (clamped: a particle on the rank's upper face).
+void owned_cell_of(const Grid& grid, const Particles& particles, size_t p, PetscInt ijk[3]) {
+  const CellRange& owned = grid.owned();
+  ijk[0] = ijk[1] = ijk[2] = 0;
+  for (int d = 0; d < grid.dim(); ++d)
+    ijk[d] = std::clamp(static_cast<PetscInt>(
+                            std::floor((particles.position[d][p] - grid.lower()[d]) / grid.h())),
+                        owned.begin[d], owned.end[d] - 1);
 }
 
 // Union-find over the owned cells.
@@ -375,10 +379,8 @@ void count_particles_of_own_region(const Grid& grid, Vec chi, const Particles& p
   MLSLS_CALL(VecGetArray(local, &added));
   const int reach_z = grid.dim() == 3 ? reach : 0;
   for (size_t p = 0; p < particles.owned; ++p) {
-    PetscInt c[3] = {0, 0, 0};
-    for (int d = 0; d < grid.dim(); ++d)
-      c[d] = static_cast<PetscInt>(
-          std::floor((particles.position[d][p] - grid.lower()[d]) / grid.h()));
+    PetscInt c[3];
+    owned_cell_of(grid, particles, p, c);
     for (int dk = -reach_z; dk <= reach_z; ++dk)
       for (int dj = -reach; dj <= reach; ++dj)
         for (int di = -reach; di <= reach; ++di) {
@@ -417,14 +419,12 @@ long long dissolve_unbound_cells(const Grid& grid, const CellWalker& walk,
                                  RegionalLevelSets& level_sets, const Particles& particles,
                                  const RegionTable& regions) {
   auto same_phase = [&](long a, long b) {
-    return regions[static_cast<size_t>(a)].phase == regions[static_cast<size_t>(b)].phase;
+    return has_phase(regions, b, regions[static_cast<size_t>(a)].phase);
   };
   const DM dm = grid.cell_dm();
   const PetscInt n = walk.count();
   std::vector<char> unbound(static_cast<size_t>(n), 0);
-  Vec near_own = nullptr;  // particles of the cell's own region within two cells
-  MLSLS_CALL(DMGetGlobalVector(dm, &near_own));
-  count_particles_of_own_region(grid, chi, particles, 2, near_own);
+  int seeds = 0;  // stale cells next to another region: without any, nothing changes
   Vec stale = nullptr;  // the cell's region while stale, -1 otherwise
   MLSLS_CALL(DMGetGlobalVector(dm, &stale));
   {
@@ -443,9 +443,15 @@ long long dissolve_unbound_cells(const Grid& grid, const CellWalker& walk,
       out[c] = unbound[c] && walk.touches_other_region(chi_local.values(), ijk, own)
                    ? static_cast<double>(own)
                    : -1.0;
+      seeds = seeds || out[c] >= 0.0;
     }
     MLSLS_CALL(VecRestoreArray(stale, &out));
     MLSLS_CALL(VecRestoreArrayRead(level_sets.global(), &slots));
+  }
+  MLSLS_CALL(MPI_Allreduce(MPI_IN_PLACE, &seeds, 1, MPI_INT, MPI_MAX, grid.comm()));
+  if (!seeds) {
+    MLSLS_CALL(DMRestoreGlobalVector(dm, &stale));
+    return 0;
   }
   // Spread through the unbound cells of the same region, r_N + 1 steps at most.
   const int depth = static_cast<int>(std::ceil(tracking.band)) + 1;
@@ -476,6 +482,9 @@ long long dissolve_unbound_cells(const Grid& grid, const CellWalker& walk,
     for (const auto& [c, region] : grown) out[c] = region;
     MLSLS_CALL(VecRestoreArray(stale, &out));
   }
+  Vec near_own = nullptr;  // particles of the cell's own region within two cells
+  MLSLS_CALL(DMGetGlobalVector(dm, &near_own));
+  count_particles_of_own_region(grid, chi, particles, 2, near_own);
   // Peel: each round, stale cells next to settled ones take their majority.
   long long changed_cells = 0;
   const PetscScalar* slots = nullptr;
@@ -843,13 +852,9 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
     const LocalCopy old_region(dm, moved, -1.0);
     const LocalCopy chi_local(dm, chi, -1.0);
     std::vector<char> keep(particles.owned, 1);
-    const CellRange& owned = grid.owned();
     for (size_t p = 0; p < particles.owned; ++p) {
-      PetscInt ijk[3] = {0, 0, 0};
-      for (int d = 0; d < grid.dim(); ++d)
-        ijk[d] = std::clamp(static_cast<PetscInt>(std::floor(
-                                (particles.position[d][p] - grid.lower()[d]) / grid.h())),
-                            owned.begin[d], owned.end[d] - 1);
+      PetscInt ijk[3];
+      owned_cell_of(grid, particles, p, ijk);
       const PetscInt g = walk.ghosted_index(ijk[0], ijk[1], ijk[2]);
       const long region = particles.region[p];
       const double piece = PetscRealPart(near.values()[g]);

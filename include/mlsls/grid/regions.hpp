@@ -60,4 +60,10 @@ class RegionTable {
   std::vector<Region> rows_;
 };
 
+// Whether `region` is a row of the table with that phase (false for -1 and unknown ids).
+inline bool has_phase(const RegionTable& regions, long region, Phase phase) {
+  return region >= 0 && region < static_cast<long>(regions.size()) &&
+         regions[static_cast<size_t>(region)].phase == phase;
+}
+
 }  // namespace mlsls

@@ -8,10 +8,10 @@
 #include <petscvec.h>
 
 #include <cstdint>
-#include <vector>
 
 #include "mlsls/core/parameters.hpp"
 #include "mlsls/grid/grid.hpp"
+#include "mlsls/grid/regions.hpp"
 #include "mlsls/levelset/regional_level_sets.hpp"
 #include "mlsls/particles/particles.hpp"
 
@@ -82,11 +82,11 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& trac
 
 // Moves particles onto the corrected phi_i = 0 (eq. 4, see the file), reseeds
 // thin cells and removes crowded particles (paper 4.2.3). Leaves owned particles only.
-// gas[r]: whether region r is gas (which sheet ends keep their particles: see the file).
+// The regions' phases decide which sheet ends keep their particles (see the file).
 TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& tracking,
-                                const SlotView& view, std::int64_t step, int region_count,
-                                const ParticleExchange& exchange, Particles& particles,
-                                const std::vector<unsigned char>& gas);
+                                const SlotView& view, std::int64_t step,
+                                const RegionTable& regions, const ParticleExchange& exchange,
+                                Particles& particles);
 
 // Moves every owned particle to the foot of its region's MLS surface (Algorithm 1 at the
 // particle), `passes` times. Seeded particles lie on the (bi/tri)linear interpolant of the
