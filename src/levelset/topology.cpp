@@ -237,12 +237,20 @@ std::map<Key, Value> sum_over_ranks(MPI_Comm comm, const std::map<Key, Value>& l
   return total;
 }
 
+// The old region of an absorbed cell as `moved` holds it: the region itself when the
+// fragment was enclosed by the region it joined, shifted by kOpenFragment when it was not.
+constexpr double kOpenFragment = 1 << 24;
+double moved_value(long region, bool enclosed) {
+  return static_cast<double>(region) + (enclosed ? 0.0 : kOpenFragment);
+}
+
 // What becomes of a component that is not its region's largest.
 struct Fate {
   int region = 0;  // its region now
   int into = 0;    // the region it joins, or the new region it becomes
   bool absorbed = false;
   bool unbound = false;  // no particles bound it
+  bool enclosed = true;  // only the region it joins lies around it
   long long cells = 0;
 };
 
@@ -557,6 +565,24 @@ long long dissolve_unbound_cells(const Grid& grid, const CellWalker& walk,
 
 }  // namespace
 
+void return_vanished_targets(RegionTable& regions, const std::vector<long long>& cells,
+                             std::vector<TopologyEvent>& events) {
+  for (size_t r = 0; r < regions.size(); ++r) {
+    if (cells[r] > 0 || !(regions[r].target_volume > 0.0)) continue;
+    long heir = regions[r].parent;
+    // Parents precede their pieces in the table, so the walk ends.
+    while (heir >= 0 && (cells[heir] == 0 || regions[heir].phase != regions[r].phase))
+      heir = regions[heir].parent;
+    TopologyEvent event;
+    event.kind = TopologyEvent::Kind::vanished;
+    event.region = static_cast<int>(r);
+    event.into = static_cast<int>(heir);
+    if (heir >= 0) regions[heir].target_volume += regions[r].target_volume;
+    regions[r].target_volume = 0.0;
+    events.push_back(event);
+  }
+}
+
 std::string describe(const TopologyEvent& event, const RegionTable& regions) {
   auto name = [&](int r) {
     return "region " + std::to_string(r) +
@@ -567,6 +593,9 @@ std::string describe(const TopologyEvent& event, const RegionTable& regions) {
     return name(event.region) + ": " +
            (event.unbound ? "a piece no particles bound, " : "a fragment of ") +
            std::to_string(event.cells) + " cells, joined " + name(event.into);
+  if (event.kind == TopologyEvent::Kind::vanished)
+    return name(event.region) + ": no cell left; its target volume " +
+           (event.into >= 0 ? "returned to " + name(event.into) : std::string("was dropped"));
   if (event.kind == TopologyEvent::Kind::merged)
     return name(event.region) + ": touched " + name(event.into) +
            " of the same liquid and merged into it";
@@ -595,6 +624,12 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
   MLSLS_CALL(VecRestoreArrayRead(chi, &chi_read));
   MLSLS_CALL(VecRestoreArrayRead(labels, &label));
   const auto sizes = sum_over_ranks(grid.comm(), local_sizes);
+  {
+    std::vector<long long> cells_of_region(regions.size(), 0);
+    for (const auto& [key, cells] : sizes)
+      if (std::get<1>(key) >= 0) cells_of_region[std::get<1>(key)] += cells;
+    return_vanished_targets(regions, cells_of_region, stats.events);
+  }
   // A piece whose boundary its own particles do not bound (fewer than half of its cells next
   // to another region hold a slot of its region) is stale: cells outside every band keep
   // their region, so a patch whose particles were all dropped (a filament thinner than a
@@ -687,8 +722,10 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
     MLSLS_CALL(VecRestoreArrayRead(labels, &label));
     const auto votes = sum_over_ranks(grid.comm(), local_votes);
     std::map<double, long long> best;
+    std::map<double, int> neighbour_regions;
     for (const auto& [key, count] : votes) {
       const auto [id, other] = key;
+      if (count > 0 && ++neighbour_regions[id] > 1) fates[id].enclosed = false;
       if (count > best[id]) {  // visited in increasing region order: ties keep the smaller
         best[id] = count;
         fates[id].into = static_cast<int>(other);
@@ -811,7 +848,8 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
   };
 
   // chi and the slots: absorbed cells take their new region; the slots of a split region
-  // follow the piece nearest to their cell. `moved` keeps the old region of absorbed cells.
+  // follow the piece nearest to their cell. `moved` keeps the old region of absorbed cells
+  // (encoded by moved_value, below).
   Vec moved = nullptr;
   MLSLS_CALL(DMGetGlobalVector(dm, &moved));
   {
@@ -828,7 +866,9 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
       const long region = region_at(chi_array, c);
       const double id = PetscRealPart(label[c]);
       const auto it = fates.find(id);
-      moved_array[c] = it != fates.end() && it->second.absorbed ? region : -1.0;
+      moved_array[c] = it != fates.end() && it->second.absorbed
+                           ? moved_value(region, it->second.enclosed)
+                           : -1.0;
       chi_array[c] = static_cast<double>(new_region(id, region));
       const double piece = PetscRealPart(near[c]);
       if (piece < 0.0) continue;
@@ -865,13 +905,20 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
       bool drop = false;
       auto check = [&](PetscInt a, PetscInt b, PetscInt e) {
         const PetscInt index = walk.ghosted_index(a, b, e);
-        const long from = region_at(old_region.values(), index);
-        if (drop || from < 0) return;
+        const double moved_here = PetscRealPart(old_region.values()[index]);
+        if (drop || moved_here < 0.0) return;
+        const bool enclosed = moved_here < kOpenFragment;
+        const long from = std::lround(enclosed ? moved_here : moved_here - kOpenFragment);
         if (region == from) {
           drop = true;
           return;
         }
-        if (region != region_at(chi_local.values(), index)) return;
+        // A fragment on the region's boundary (other regions beside it: a pocket of the
+        // ambient in the unresolved film between two touching drops) leaves no hole; the
+        // particles facing it still bound the region against its other neighbours, and
+        // dropping them opened the film a cell wide, which then unravelled (four regions
+        // at 128^2: -26% area).
+        if (!enclosed || region != region_at(chi_local.values(), index)) return;
         const std::array<double, 3> centre = grid.cell_centre(a, b, e);
         double facing = 0.0;
         for (int d = 0; d < grid.dim(); ++d)

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "mlsls/app/simulation.hpp"
+#include "mlsls/levelset/topology.hpp"
 #include "support/test_support.hpp"
 
 namespace mlsls {
@@ -148,6 +149,50 @@ TEST(Topology, TouchingLiquidRegionsMerge) {
   // Region 1's particles span both disks.
   EXPECT_LT(run.lowest_x[1], 0.1795 + kH);
   EXPECT_GT(run.highest_x[1], 0.8205 - kH);
+}
+
+
+TEST(Topology, VanishedPieceReturnsItsTargetToItsAncestor) {
+  // Region 3 split from 2, which split from 1; 4 is a gas bubble of the scene. 2 and 3 have
+  // no cell left: 3's target passes over 2 (no cells) to 1, and 2's goes to 1 too; 4, with
+  // cells, keeps its own. The total target of the liquid is conserved.
+  RegionTable regions;
+  auto add = [&](Phase phase, double target, PetscInt parent) {
+    Region row;
+    row.id = static_cast<PetscInt>(regions.size());
+    row.phase = phase;
+    row.target_volume = target;
+    row.parent = parent;
+    regions.rows().push_back(row);
+  };
+  add(Phase::gas, 0.80, -1);
+  add(Phase::liquid, 0.10, -1);
+  add(Phase::liquid, 0.03, 1);
+  add(Phase::liquid, 0.02, 2);
+  add(Phase::gas, 0.05, -1);
+  std::vector<TopologyEvent> events;
+  return_vanished_targets(regions, {500, 90, 0, 0, 40}, events);
+  EXPECT_DOUBLE_EQ(regions[1].target_volume, 0.15);
+  EXPECT_EQ(regions[2].target_volume, 0.0);
+  EXPECT_EQ(regions[3].target_volume, 0.0);
+  EXPECT_EQ(regions[4].target_volume, 0.05);
+  EXPECT_EQ(regions[0].target_volume, 0.80);
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0].kind, TopologyEvent::Kind::vanished);
+  EXPECT_EQ(events[0].region, 2);
+  EXPECT_EQ(events[0].into, 1);
+  EXPECT_EQ(events[1].region, 3);
+  EXPECT_EQ(events[1].into, 1);
+  // Once returned, nothing is left to return.
+  events.clear();
+  return_vanished_targets(regions, {500, 90, 0, 0, 40}, events);
+  EXPECT_TRUE(events.empty());
+  // A scene's region (no ancestor) that vanishes drops its target.
+  return_vanished_targets(regions, {500, 90, 0, 0, 0}, events);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].into, -1);
+  EXPECT_EQ(regions[4].target_volume, 0.0);
+  EXPECT_DOUBLE_EQ(regions[1].target_volume, 0.15);
 }
 
 }  // namespace

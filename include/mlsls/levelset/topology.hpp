@@ -13,6 +13,10 @@
 //     region around it too, whatever its size, unless it is its region's largest.
 //   - Merging: liquid regions whose cells touch become one, the smallest index of the group
 //     (gas regions never merge: the film between two bubbles stays).
+//   - A region split off earlier that has no cell left (its last cells went to its
+//     neighbours) hands its target volume back to its nearest ancestor of the same phase that
+//     still has cells: otherwise divergence control would shrink the region that took the
+//     piece's fluid back to a target that no longer counts it.
 #pragma once
 
 #include <petscvec.h>
@@ -29,9 +33,10 @@
 namespace mlsls {
 
 struct TopologyEvent {
-  enum class Kind { split, absorbed, merged } kind = Kind::split;
+  enum class Kind { split, absorbed, merged, vanished } kind = Kind::split;
   int region = 0;        // the region that lost the piece (merged: the region merged away)
-  int into = 0;          // split: the new region; absorbed, merged: the region that took it
+  int into = 0;          // split: the new region; absorbed, merged: the region that took it;
+                         // vanished: the ancestor its target returned to (-1: none)
   long long cells = 0;   // cells of the piece (0 for merged)
   bool unbound = false;  // absorbed: the piece's own particles no longer bound it
 };
@@ -48,6 +53,13 @@ struct TopologyStats {
 TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracking,
                               RegionTable& regions, Vec chi, RegionalLevelSets& level_sets,
                               Particles& particles);
+
+// Vanishing (see above): every region with a positive target and no cell (cells[r] == 0)
+// returns its target to its nearest ancestor (Region::parent, followed) of the same phase
+// with cells, or, without one, drops it; one `vanished` event each. Pure bookkeeping on the
+// replicated table, so identical on all ranks.
+void return_vanished_targets(RegionTable& regions, const std::vector<long long>& cells,
+                             std::vector<TopologyEvent>& events);
 
 // One line per event, e.g. "region 0 (ambient): 17 cells joined region 2 (sphere 2)".
 std::string describe(const TopologyEvent& event, const RegionTable& regions);
