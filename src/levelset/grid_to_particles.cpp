@@ -90,35 +90,26 @@ long long remove_crowded(const Grid& grid, const TrackingParameters& t, Particle
   return removed;
 }
 
-// Whether the cell centres of the particle's interpolation stencil see its surface: one
-// inside its region (corrected phi_i < 0) and one outside (phi_i > 0). Not so on a filament
-// of the region thinner than a cell, nor on a crack of it (two of its sheets facing each
-// other across less than a cell): the grid cannot hold either.
-bool region_seen_by_stencil(const SlotView& view, int region, const double x[3]) {
-  int base[3];
-  double w[3];
-  cell_centre_stencil(view, x, base, w);
-  const int corners = view.dim == 3 ? 8 : 4;
-  bool inside = false, outside = false;
-  for (int c = 0; c < corners; ++c) {
-    const int i = base[0] + (c & 1), j = base[1] + ((c >> 1) & 1), k = base[2] + ((c >> 2) & 1);
-    double phi = 0.0;
-    if (!view.contains(i, j, k) || !find_regional_phi(view.cell(i, j, k), region, &phi)) continue;
-    inside = inside || phi < 0;
-    outside = outside || phi > 0;
-  }
-  return inside && outside;
-}
+// What the cell centres of a particle's interpolation stencil hold of its region.
+struct StencilVerdict {
+  // The region's level set reaches the stencil: every corner holds a slot of it, or all but
+  // dim - 1 do and each corner without one holds a single other region, of the other phase.
+  // That is the open end of a liquid-gas sheet (the single vortex's tail, whose cap the
+  // particles do not resolve): dropping its end particles unravelled it a cell a step (area
+  // -4.0% instead of -1.0%). Next to a junction (two other regions in the corner), and at the
+  // end of a gas-gas film, which surface tension zips, the grid decides: kept there, the
+  // four bubbles' energy rose 30% between t = 1 and 1.5 s.
+  bool claimed = true;
+  // The stencil sees the region's surface: one corner inside it (corrected phi_i < 0) and one
+  // outside (phi_i > 0). Not so on a filament of the region thinner than a cell, nor on a
+  // crack of it (two of its sheets facing each other across less than a cell): the grid
+  // cannot hold either.
+  bool seen = false;
+};
 
-// Whether the region's level set reaches the particle's interpolation stencil: every corner
-// holds a slot of it, or all but dim - 1 do and each corner without one holds a single other
-// region, of the other phase. That is the open end of a liquid-gas sheet (the single vortex's
-// tail, whose cap the particles do not resolve): dropping its end particles unravelled it a
-// cell a step (area -4.0% instead of -1.0%). Next to a junction (two other regions in the
-// corner), and at the end of a gas-gas film, which surface tension zips, the grid decides:
-// kept there, the four bubbles' energy rose 30% between t = 1 and 1.5 s.
-bool claimed_by_stencil(const SlotView& view, int region, const double x[3],
-                        const RegionTable& regions) {
+// Both verdicts in one walk over the 2^dim corners.
+StencilVerdict stencil_verdict(const SlotView& view, int region, const double x[3],
+                               const RegionTable& regions) {
   const Phase other_phase =
       has_phase(regions, region, Phase::gas) ? Phase::liquid : Phase::gas;
   const bool known = region < static_cast<int>(regions.size());
@@ -126,13 +117,22 @@ bool claimed_by_stencil(const SlotView& view, int region, const double x[3],
   double w[3];
   cell_centre_stencil(view, x, base, w);
   const int corners = view.dim == 3 ? 8 : 4;
+  StencilVerdict verdict;
+  bool inside = false, outside = false;
   int missing = 0;
   for (int c = 0; c < corners; ++c) {
     const int i = base[0] + (c & 1), j = base[1] + ((c >> 1) & 1), k = base[2] + ((c >> 2) & 1);
-    if (!view.contains(i, j, k)) return false;
+    if (!view.contains(i, j, k)) {
+      verdict.claimed = false;
+      continue;
+    }
     const double* cell = view.cell(i, j, k);
     double phi = 0.0;
-    if (find_regional_phi(cell, region, &phi)) continue;
+    if (find_regional_phi(cell, region, &phi)) {
+      inside = inside || phi < 0;
+      outside = outside || phi > 0;
+      continue;
+    }
     int others = 0;
     bool across_phases = true;
     for (int s = 0; s < kMaxSlots; ++s) {
@@ -141,9 +141,10 @@ bool claimed_by_stencil(const SlotView& view, int region, const double x[3],
       across_phases =
           across_phases && known && has_phase(regions, std::lround(cell[2 * s]), other_phase);
     }
-    if (others != 1 || !across_phases || ++missing > view.dim - 1) return false;
+    if (others != 1 || !across_phases || ++missing > view.dim - 1) verdict.claimed = false;
   }
-  return true;
+  verdict.seen = inside && outside;
+  return verdict;
 }
 
 // Algorithm 1 at x on `region`'s particles in either dimension: the foot x_proj, its normal
@@ -226,12 +227,15 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
   std::vector<char> keep(particles.owned, 1);
   for (size_t p = 0; p < particles.owned; ++p) {
     double x[3] = {particles.position[0][p], particles.position[1][p], particles.position[2][p]};
-    if (particles.region[p] < 0 || !claimed_by_stencil(view, particles.region[p], x, regions)) {
+    const StencilVerdict stencil = particles.region[p] < 0
+                                       ? StencilVerdict{false, false}
+                                       : stencil_verdict(view, particles.region[p], x, regions);
+    if (!stencil.claimed) {
       keep[p] = 0;  // the particle left its region's band: the region no longer claims it
       ++stats.lost;
       continue;
     }
-    if (!region_seen_by_stencil(view, particles.region[p], x)) {
+    if (!stencil.seen) {
       // A filament (or gap) thinner than a cell: the grid corrects the particles (paper
       // 4.2.3), so the region gives up what its level set cannot hold.
       keep[p] = 0;

@@ -238,10 +238,20 @@ std::map<Key, Value> sum_over_ranks(MPI_Comm comm, const std::map<Key, Value>& l
 }
 
 // The old region of an absorbed cell as `moved` holds it: the region itself when the
-// fragment was enclosed by the region it joined, shifted by kOpenFragment when it was not.
+// fragment was enclosed by the region it joined, shifted by kOpenFragment when it was not;
+// -1 for cells that were not absorbed.
 constexpr double kOpenFragment = 1 << 24;
 double moved_value(long region, bool enclosed) {
   return static_cast<double>(region) + (enclosed ? 0.0 : kOpenFragment);
+}
+struct MovedCell {
+  long from = -1;  // the region the cell left; -1: not absorbed
+  bool enclosed = true;
+};
+MovedCell moved_cell(double value) {
+  if (value < 0.0) return {};
+  const bool enclosed = value < kOpenFragment;
+  return {std::lround(enclosed ? value : value - kOpenFragment), enclosed};
 }
 
 // What becomes of a component that is not its region's largest.
@@ -725,7 +735,7 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
     std::map<double, int> neighbour_regions;
     for (const auto& [key, count] : votes) {
       const auto [id, other] = key;
-      if (count > 0 && ++neighbour_regions[id] > 1) fates[id].enclosed = false;
+      if (++neighbour_regions[id] > 1) fates[id].enclosed = false;
       if (count > best[id]) {  // visited in increasing region order: ties keep the smaller
         best[id] = count;
         fates[id].into = static_cast<int>(other);
@@ -905,11 +915,9 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
       bool drop = false;
       auto check = [&](PetscInt a, PetscInt b, PetscInt e) {
         const PetscInt index = walk.ghosted_index(a, b, e);
-        const double moved_here = PetscRealPart(old_region.values()[index]);
-        if (drop || moved_here < 0.0) return;
-        const bool enclosed = moved_here < kOpenFragment;
-        const long from = std::lround(enclosed ? moved_here : moved_here - kOpenFragment);
-        if (region == from) {
+        const MovedCell moved_here = moved_cell(PetscRealPart(old_region.values()[index]));
+        if (drop || moved_here.from < 0) return;
+        if (region == moved_here.from) {
           drop = true;
           return;
         }
@@ -918,7 +926,7 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
         // particles facing it still bound the region against its other neighbours, and
         // dropping them opened the film a cell wide, which then unravelled (four regions
         // at 128^2: -26% area).
-        if (!enclosed || region != region_at(chi_local.values(), index)) return;
+        if (!moved_here.enclosed || region != region_at(chi_local.values(), index)) return;
         const std::array<double, 3> centre = grid.cell_centre(a, b, e);
         double facing = 0.0;
         for (int d = 0; d < grid.dim(); ++d)

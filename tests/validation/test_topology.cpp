@@ -151,7 +151,6 @@ TEST(Topology, TouchingLiquidRegionsMerge) {
   EXPECT_GT(run.highest_x[1], 0.8205 - kH);
 }
 
-
 TEST(Topology, VanishedPieceReturnsItsTargetToItsAncestor) {
   // Region 3 split from 2, which split from 1; 4 is a gas bubble of the scene. 2 and 3 have
   // no cell left: 3's target passes over 2 (no cells) to 1, and 2's goes to 1 too; 4, with
