@@ -1,8 +1,10 @@
 // The flow stage of the time step (paper 5.1, with -flow), in the paper's order:
 //   u* = advect(u^n)                 MacCormack with a clamp limiter (flow/advect_velocity)
 //   u* += dt g                       gravity
-//   J_f = k gamma kappa              surface-tension jumps from the MLS curvature at x_theta
 //   rho_f                            face densities by the length fraction theta
+//   rho_f u* - dt div(2 mu D(u*)) = rho_f u*   only where a phase has a viscosity (issue 6;
+//                                    the paper is inviscid; flow/viscous_diffusion)
+//   J_f = k gamma kappa              surface-tension jumps from the MLS curvature at x_theta
 //   s_i                              divergence control: a source per region (Kim 2007)
 //   u^{n+1} = u* - dt/rho_f (grad p - J)   with div u^{n+1} = 0   (flow/pressure_projection)
 // The interfaces then move with u^{n+1} (track_interfaces).
@@ -35,6 +37,23 @@ void Simulation::solve_flow() {
   add_gravity(*grid_, p.gravity, dt_, face_velocity_);
   MLSLS_CALL(PetscLogStagePop());
   stage_seconds_.advect_velocity += MPI_Wtime() - start;
+
+  compute_face_density(*grid_, phi_, chi_, regions_.densities(), face_density_);
+  if (viscous_) {
+    start = MPI_Wtime();
+    MLSLS_CALL(PetscLogStagePush(stage_viscosity_));
+    std::vector<double> viscosity;
+    for (const Region& r : regions_.rows())
+      viscosity.push_back(r.phase == Phase::liquid ? p.liquid_viscosity : p.gas_viscosity);
+    try {
+      viscous_iterations_ =
+          viscous_->diffuse(dt_, face_density_, chi_, viscosity, face_velocity_).iterations;
+    } catch (const StepFailure& failure) {
+      throw StepFailure(std::string("stage viscosity: ") + failure.what());
+    }
+    MLSLS_CALL(PetscLogStagePop());
+    stage_seconds_.viscosity += MPI_Wtime() - start;
+  }
 
   start = MPI_Wtime();
   MLSLS_CALL(PetscLogStagePush(stage_projection_));
@@ -109,7 +128,6 @@ void Simulation::solve_flow() {
     MLSLS_CALL(VecRestoreArray(target_divergence_, &s));
     MLSLS_CALL(VecRestoreArrayRead(chi_, &region_of));
   }
-  compute_face_density(*grid_, phi_, chi_, regions_.densities(), face_density_);
   projection_->set_face_density(face_density_);
   PressureSolveStats stats;
   try {

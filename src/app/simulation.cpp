@@ -27,6 +27,7 @@ Simulation::Simulation(MPI_Comm comm, const Parameters& parameters)
   stage_grid_to_particles_ = log_stage("grid_to_particles");
   stage_advect_velocity_ = log_stage("advect_velocity");
   stage_projection_ = log_stage("projection");
+  stage_viscosity_ = log_stage("viscosity");
   grid_ = std::make_unique<Grid>(comm, parameters_);
   auto create = [&](DM dm, const char* name, Vec* v) {
     MLSLS_CALL(DMCreateGlobalVector(dm, v));
@@ -47,6 +48,9 @@ Simulation::Simulation(MPI_Comm comm, const Parameters& parameters)
     create(grid_->face_dm(), "face_jump", &face_jump_);
     create(grid_->cell_dm(), "target_divergence", &target_divergence_);
     projection_ = std::make_unique<PressureProjection>(*grid_);
+    if (parameters_.liquid_viscosity > 0.0 || parameters_.gas_viscosity > 0.0)
+      viscous_ = std::make_unique<ViscousDiffusion>(*grid_, parameters_.walls);
+    if (parameters_.bubble_csv) bubble_csv_ = std::make_unique<BubbleCsv>(comm, parameters_.output_dir);
     energy_csv_ = std::make_unique<EnergyCsv>(comm, parameters_.output_dir);
   }
   monitor_tracking_ = parameters_.tracking.monitor;
@@ -59,6 +63,7 @@ Simulation::Simulation(MPI_Comm comm, const Parameters& parameters)
 
 Simulation::~Simulation() {
   projection_.reset();
+  viscous_.reset();
   for (Vec* v : {&chi_, &phi_, &pressure_, &density_, &face_velocity_, &cell_velocity_,
                  &face_density_, &face_jump_, &target_divergence_, &good_.chi, &good_.phi,
                  &good_.face_velocity, &good_.pressure, &good_.level_sets})
@@ -122,6 +127,10 @@ void Simulation::initialize() {
   }
   region_csv_->open(restart, step_);
   if (energy_csv_) energy_csv_->open(restart, step_);
+  if (bubble_csv_) {
+    bubble_csv_->open(restart, step_);
+    if (!restart) bubble_csv_->append(step_, time_, gas_body());
+  }
   MLSLS_CALL(PetscLogStagePop());
   PetscPrintf(comm_, "mlsls: %dD grid %d x %d%s%s, h = %g m, %zu regions, output in %s\n",
               grid_->dim(), static_cast<int>(grid_->cells()[0]),
@@ -173,8 +182,9 @@ StageTimes Simulation::stage_times() const {
   StageTimes worst = stage_seconds_;
   double* fields[] = {&worst.prescribed_velocity, &worst.advect_particles,
                       &worst.particles_to_grid,   &worst.grid_to_particles,
-                      &worst.advect_velocity,     &worst.projection,
-                      &worst.write_output,        &worst.step};
+                      &worst.advect_velocity,     &worst.viscosity,
+                      &worst.projection,          &worst.write_output,
+                      &worst.step};
   constexpr int kFields = sizeof(fields) / sizeof(fields[0]);
   double seconds[kFields];
   for (int f = 0; f < kFields; ++f) seconds[f] = *fields[f];
@@ -359,11 +369,14 @@ void Simulation::run() {
     MLSLS_CALL(VecNorm(face_velocity_, NORM_INFINITY, &max_speed));
     PetscPrintf(comm_,
                 "step %6d  t %.6e s  dt %.3e s  CFL %.3f  regions %zu  particles %lld  "
-                "solver_its %d  wall %.3e s/step  left %.1f s\n",
+                "solver_its %d%s  wall %.3e s/step  left %.1f s\n",
                 static_cast<int>(step_), time_, dt_, max_speed * dt_ / grid_->h(), regions_.size(),
-                tracking_stats_.particles, static_cast<int>(solver_iterations_), wall,
+                tracking_stats_.particles, static_cast<int>(solver_iterations_),
+                viscous_ ? ("  viscous_its " + std::to_string(viscous_iterations_)).c_str() : "",
+                wall,
                 per_step * std::max(0.0, steps_left));
     const bool last = !(time_ < p.end_time - end_tolerance && step_ < p.max_steps);
+    if (bubble_csv_) bubble_csv_->append(step_, time_, gas_body());
     if ((p.output_every > 0 && step_ % p.output_every == 0) || last) write_output();
     if ((p.checkpoint_every > 0 && step_ % p.checkpoint_every == 0) || last) write_checkpoint_now();
   }

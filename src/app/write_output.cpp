@@ -96,6 +96,39 @@ void Simulation::write_output() {
   stage_seconds_.write_output += MPI_Wtime() - start;
 }
 
+GasBody Simulation::gas_body() {
+  update_derived_fields();  // region volumes, centroids and mean velocities
+  std::vector<double> measures(regions_.size(), 0.0);
+  if (level_sets_) {
+    std::vector<int> phases;
+    for (const Region& r : regions_.rows()) phases.push_back(static_cast<int>(r.phase));
+    measures = region_measures(
+        comm_, extract_region_surfaces(*grid_, level_sets_->dm(), level_sets_->local(), phases));
+  }
+  GasBody body;
+  for (size_t r = 0; r < regions_.size(); ++r) {
+    const Region& region = regions_[r];
+    if (region.phase != Phase::gas || r == 0) continue;  // region 0 is the scene's ambient
+    body.volume += region.volume;
+    for (int d = 0; d < 3; ++d) {
+      body.centroid[d] += region.volume * region.centroid[d];
+      body.velocity[d] += region.volume * region.velocity[d];
+    }
+    body.surface += r < measures.size() ? measures[r] : 0.0;
+  }
+  if (body.volume > 0.0) {
+    for (int d = 0; d < 3; ++d) {
+      body.centroid[d] /= body.volume;
+      body.velocity[d] /= body.volume;
+    }
+  }
+  // Surface of the circle (sphere) of the same volume: 2 sqrt(pi A), or pi^(1/3) (6 V)^(2/3).
+  const double equivalent = grid_->dim() == 2 ? 2.0 * std::sqrt(M_PI * body.volume)
+                                              : std::cbrt(M_PI) * std::pow(6.0 * body.volume, 2.0 / 3.0);
+  body.circularity = body.surface > 0.0 ? equivalent / body.surface : 0.0;
+  return body;
+}
+
 Energy Simulation::energy() const {
   std::vector<double> measures(regions_.size(), 0.0);
   if (level_sets_) {

@@ -73,6 +73,8 @@ const char* const kNumericOptions[] = {"-dim",
                                        "-liquid_density",
                                        "-gas_density",
                                        "-surface_tension",
+                                       "-liquid_viscosity",
+                                       "-gas_viscosity",
                                        "-vortex_period",
                                        "-scene_liquid_below",
                                        "-scene_liquid_wave",
@@ -124,7 +126,7 @@ void check_numeric_values() {
 // The options block: PETSc's macros return error codes, so it is a PetscErrorCode function;
 // range checks come after it, in read_parameters.
 PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output_dir_option,
-                               PetscBool& pack_option_set) {
+                               std::string& wall_slip_option, PetscBool& pack_option_set) {
   PetscFunctionBeginUser;
   SceneParameters& s = p.scene;
   PetscOptionsBegin(comm, nullptr, "mlsls: MLS/level-set particle solver for bubbles and foams",
@@ -191,6 +193,30 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
   PetscCall(PetscOptionsReal("-surface_tension",
                              "Liquid-gas surface tension gamma (N/m); a gas-gas film has 2 gamma",
                              nullptr, p.surface_tension, &p.surface_tension, nullptr));
+  PetscCall(PetscOptionsReal("-liquid_viscosity",
+                             "Dynamic viscosity of liquid regions (Pa s); 0 with a zero "
+                             "-gas_viscosity: inviscid, as the paper",
+                             nullptr, p.liquid_viscosity, &p.liquid_viscosity, nullptr));
+  PetscCall(PetscOptionsReal("-gas_viscosity", "Dynamic viscosity of gas regions (Pa s)", nullptr,
+                             p.gas_viscosity, &p.gas_viscosity, nullptr));
+  {
+    char text[256] = "";
+    PetscBool set = PETSC_FALSE;
+    PetscCall(PetscOptionsString(
+        "-wall_slip",
+        "Tangential wall condition with viscosity, one per wall in the order x_lower,x_upper,"
+        "y_lower,y_upper[,z_lower,z_upper]: noslip or freeslip (one value: every wall)",
+        nullptr, "noslip", text, sizeof(text), &set));
+    if (set) wall_slip_option = text;
+  }
+  {
+    PetscBool csv = p.bubble_csv ? PETSC_TRUE : PETSC_FALSE;
+    PetscCall(PetscOptionsBool("-bubble_csv",
+                               "Write bubble.csv every step: the gas regions as one body (volume, "
+                               "centroid, rise velocity, surface, circularity), with -flow",
+                               nullptr, csv, &csv, nullptr));
+    p.bubble_csv = csv == PETSC_TRUE;
+  }
   {
     PetscInt index = static_cast<PetscInt>(p.prescribed_velocity);
     PetscCall(PetscOptionsEList("-prescribed_velocity",
@@ -347,10 +373,10 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   PetscBool help = PETSC_FALSE;
   MLSLS_CALL(PetscOptionsHasHelp(nullptr, &help));
   SceneParameters& s = p.scene;
-  std::string output_dir_option;
+  std::string output_dir_option, wall_slip_option;
   check_numeric_values();
   PetscBool pack_option_set = PETSC_FALSE;
-  MLSLS_CALL(process_options(comm, p, output_dir_option, pack_option_set));
+  MLSLS_CALL(process_options(comm, p, output_dir_option, wall_slip_option, pack_option_set));
 
   if (help) return false;
 
@@ -383,6 +409,29 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   require(p.liquid_density > 0, "-liquid_density: must be positive");
   require(p.gas_density > 0, "-gas_density: must be positive");
   require(p.surface_tension >= 0, "-surface_tension: must be >= 0");
+  require(p.liquid_viscosity >= 0, "-liquid_viscosity: must be >= 0");
+  require(p.gas_viscosity >= 0, "-gas_viscosity: must be >= 0");
+  require(p.flow || (p.liquid_viscosity == 0 && p.gas_viscosity == 0),
+          "-liquid_viscosity/-gas_viscosity: viscosity acts in the flow solver (-flow)");
+  require(p.flow || !p.bubble_csv, "-bubble_csv: needs the flow solver (-flow)");
+  if (!wall_slip_option.empty()) {
+    std::vector<std::string> names;
+    for (size_t start = 0; start <= wall_slip_option.size();) {
+      const size_t comma = std::min(wall_slip_option.find(',', start), wall_slip_option.size());
+      names.push_back(wall_slip_option.substr(start, comma - start));
+      start = comma + 1;
+    }
+    require(names.size() == 1 || names.size() == static_cast<size_t>(2 * p.dim),
+            "-wall_slip: give 1 or " + std::to_string(2 * p.dim) + " values (x_lower,x_upper,...), "
+            "got '" + wall_slip_option + "'");
+    for (int w = 0; w < 2 * p.dim; ++w) {
+      const std::string& name = names[names.size() == 1 ? 0 : w];
+      require(name == "noslip" || name == "freeslip",
+              "-wall_slip: '" + name + "' is neither noslip nor freeslip (in '" +
+                  wall_slip_option + "')");
+      p.walls[w] = name == "noslip" ? WallSlip::no_slip : WallSlip::free_slip;
+    }
+  }
   require(
       p.tracking.settle_passes >= -1 && p.tracking.settle_passes <= 4,
       "-tracking_settle_passes: must lie in 0..4, got " + std::to_string(p.tracking.settle_passes));

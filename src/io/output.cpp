@@ -378,4 +378,19 @@ void EnergyCsv::append(PetscInt step, double time, const Energy& energy) {
   table_.append_rows(row.str());
 }
 
+BubbleCsv::BubbleCsv(MPI_Comm comm, const std::string& dir)
+    : table_(comm, dir + "/bubble.csv",
+             "step,time,volume,centroid_x,centroid_y,centroid_z,velocity_x,velocity_y,"
+             "velocity_z,surface,circularity\n") {}
+
+void BubbleCsv::append(PetscInt step, double time, const GasBody& body) {
+  std::ostringstream row;
+  row.precision(12);
+  row << step << "," << time << "," << body.volume << "," << body.centroid[0] << ","
+      << body.centroid[1] << "," << body.centroid[2] << "," << body.velocity[0] << ","
+      << body.velocity[1] << "," << body.velocity[2] << "," << body.surface << ","
+      << body.circularity << "\n";
+  table_.append_rows(row.str());
+}
+
 }  // namespace mlsls

@@ -9,6 +9,7 @@
 
 #include "mlsls/core/parameters.hpp"
 #include "mlsls/flow/pressure_projection.hpp"
+#include "mlsls/flow/viscous_diffusion.hpp"
 #include "mlsls/grid/grid.hpp"
 #include "mlsls/grid/regions.hpp"
 #include "mlsls/io/output.hpp"
@@ -28,6 +29,7 @@ struct StageTimes {
   double particles_to_grid = 0.0;  // with the interior redistance of phi_G
   double grid_to_particles = 0.0;
   double advect_velocity = 0.0;  // with gravity (-flow)
+  double viscosity = 0.0;        // implicit viscous diffusion (-liquid/-gas_viscosity)
   double projection = 0.0;       // surface-tension jumps, face densities, pressure solve
   double write_output = 0.0;     // fields, surfaces, particles, region rows and checkpoints
   double step = 0.0;             // whole calls of step()
@@ -144,6 +146,11 @@ class Simulation {
   // Flow (paper 5.1), with -flow.
   void solve_flow();  // flow_step.cpp
   std::unique_ptr<PressureProjection> projection_;
+  std::unique_ptr<ViscousDiffusion> viscous_;  // only where a phase has a viscosity
+  PetscInt viscous_iterations_ = 0;
+  std::unique_ptr<BubbleCsv> bubble_csv_;      // -bubble_csv
+  GasBody gas_body();                          // write_output.cpp
+  PetscLogStage stage_viscosity_ = 0;
   Vec face_density_ = nullptr;       // rho_f of the projection
   Vec face_jump_ = nullptr;          // [p] = k gamma kappa on interface faces
   Vec target_divergence_ = nullptr;  // per cell: its region's divergence-control source

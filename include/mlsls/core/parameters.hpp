@@ -16,6 +16,10 @@ const char* phase_name(Phase phase);
 // Scenes built into the program; `primitives` takes the spheres, boxes and tank from options.
 enum class ScenePreset { four_bubbles, primitives, random_pack };
 
+// Tangential velocity condition of one wall for the viscous stresses: no-slip (u = 0 on the
+// wall) or free-slip (zero shear stress). The normal velocity is zero on every wall either way.
+enum class WallSlip { no_slip = 0, free_slip = 1 };
+
 // Analytic velocity fields that replace the flow solver for geometry validation.
 enum class PrescribedVelocity { none, solid_rotation, single_vortex, enright_deformation };
 
@@ -72,6 +76,13 @@ struct Parameters {
   double liquid_density = 1000.0;                   // kg/m^3
   double gas_density = 1.2;                         // kg/m^3
   double surface_tension = 0.0728;                  // N/m, liquid-gas; a gas-gas film carries 2x
+  double liquid_viscosity = 0.0;                    // Pa s; 0 with gas_viscosity 0: inviscid
+  double gas_viscosity = 0.0;                       // Pa s
+  // Walls' tangential condition with viscosity, [2 d + s] the lower (s = 0) or upper wall of
+  // axis d.
+  std::array<WallSlip, 6> walls = {WallSlip::no_slip, WallSlip::no_slip, WallSlip::no_slip,
+                                   WallSlip::no_slip, WallSlip::no_slip, WallSlip::no_slip};
+  bool bubble_csv = false;  // bubble.csv: the gas phase as one body, every step (-flow)
   PrescribedVelocity prescribed_velocity = PrescribedVelocity::none;
   bool flow = false;  // solve the multiphase flow (5.1); opt-in until its validation lands
   // MacCormack limiter of the velocity advection, as AdvectionLimiter (advect_velocity.hpp):

@@ -6,6 +6,7 @@
 #include <hdf5.h>
 #include <petscvec.h>
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -124,6 +125,28 @@ class EnergyCsv {
   EnergyCsv(MPI_Comm comm, const std::string& dir);
   void open(bool restart, PetscInt last_step) { table_.open(restart, last_step); }
   void append(PetscInt step, double time, const Energy& energy);
+
+ private:
+  StepCsv table_;
+};
+
+// bubble.csv (-bubble_csv): the gas regions but the ambient (region 0) taken as one body, every step, for the rising
+// bubble benchmarks (Hysing et al. 2009): volume (2D: area), centroid, mean velocity,
+// surface (2D: perimeter) and circularity, the surface of the sphere (circle) of the same
+// volume over the body's surface.
+struct GasBody {
+  double volume = 0.0;
+  std::array<double, 3> centroid = {0, 0, 0};
+  std::array<double, 3> velocity = {0, 0, 0};
+  double surface = 0.0;
+  double circularity = 0.0;
+};
+
+class BubbleCsv {
+ public:
+  BubbleCsv(MPI_Comm comm, const std::string& dir);
+  void open(bool restart, PetscInt last_step) { table_.open(restart, last_step); }
+  void append(PetscInt step, double time, const GasBody& body);
 
  private:
   StepCsv table_;
