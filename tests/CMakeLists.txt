@@ -41,6 +41,7 @@ mlsls_add_mpi_test(test_surfaces SOURCES levelset/test_surfaces.cpp)
 mlsls_add_mpi_test(test_pressure_projection SOURCES flow/test_pressure_projection.cpp)
 mlsls_add_mpi_test(test_surface_tension SOURCES flow/test_surface_tension.cpp)
 mlsls_add_mpi_test(test_advect_velocity SOURCES flow/test_advect_velocity.cpp)
+mlsls_add_mpi_test(test_viscous_diffusion SOURCES flow/test_viscous_diffusion.cpp)
 mlsls_add_mpi_test(test_tracking SOURCES validation/test_tracking.cpp)
 mlsls_add_mpi_test(test_topology SOURCES validation/test_topology.cpp)
 # Zalesak's disk runs inputs/validation/zalesak.opts from the source tree.
@@ -61,3 +62,6 @@ target_compile_definitions(test_oscillating_drop PRIVATE MLSLS_SOURCE_DIR="${CMA
 # The inviscid capillary wave runs inputs/validation/capillary_wave_2d.opts from the source tree.
 mlsls_add_mpi_test(test_capillary_wave SOURCES validation/test_capillary_wave.cpp)
 target_compile_definitions(test_capillary_wave PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# Hysing's rising bubble (case 1, h = 1/40) runs inputs/validation/rising_bubble_case1.opts.
+mlsls_add_mpi_test(test_rising_bubble SOURCES validation/test_rising_bubble.cpp)
+target_compile_definitions(test_rising_bubble PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -3,7 +3,7 @@
 //   mpirun -n 2 mlsls-bench tracking -cases zalesak,four_regions [-grid_cells 100,200] ...
 //   mpirun -n 2 mlsls-bench pressure [-dim 3] [-grid_cells 64,128] [-solvers boomeramg,mg]
 //   mpirun -n 2 mlsls-bench advect [-dim 3] [-grid_cells 64,128] [-schemes maccormack]
-// Cases join as the stages they measure land (flow, rising bubbles next).
+//   mpirun -n 2 mlsls-bench rising_bubble [-cases 1,2] [-resolutions 40,80,160]
 #include <petscsys.h>
 
 #include <cstdio>
@@ -14,6 +14,7 @@
 #include "advect_bench.hpp"
 #include "mlsls/mls/curvature_bench.hpp"
 #include "pressure_bench.hpp"
+#include "rising_bubble_bench.hpp"
 #include "tracking_bench.hpp"
 
 namespace {
@@ -65,7 +66,35 @@ const char kUsage[] =
     "              of faces limited, per grid size and scheme. Any number of ranks.\n"
     "              -dim 2|3 [3]  -grid_cells LIST [64,128]  -steps N [5]  -cfl C [1]\n"
     "              -schemes LIST  semi_lagrangian, maccormack (clamp limiter) [both]\n"
-    "              -table 0|1\n";
+    "              -table 0|1\n"
+    "  rising_bubble  Hysing et al. (2009) rising bubbles with viscosity (VALIDATION.md), from\n"
+    "              inputs/validation/rising_bubble_case{1,2}.opts at h = 1/n: circularity\n"
+    "              minimum, rise velocity maximum (with their times) and the centroid height\n"
+    "              at the end, each against the reference, gas volume drift, s_per_step of\n"
+    "              each stage; then per case the ratios error(h) / error(h/2). Any ranks.\n"
+    "              -cases LIST [1,2]  -resolutions LIST (n, h = 1/n) [40,80,160]\n"
+    "              -end_time T [3]  -inputs DIR [inputs/validation]\n"
+    "              -output_dir DIR [output/bench_rising_bubble]  -table 0|1\n";
+
+int rising_bubble(int argc, char** argv) {
+  mlsls::bench::RisingBubbleBenchOptions options;
+  std::string error;
+  if (!mlsls::bench::parse_rising_bubble_bench_args(argc, argv, options, error)) {
+    PetscFPrintf(PETSC_COMM_WORLD, stderr, "mlsls-bench rising_bubble: %s\n%s", error.c_str(),
+                 kUsage);
+    return 2;
+  }
+  try {
+    return mlsls::bench::run_rising_bubble_bench(options, stdout);
+  } catch (const std::exception& e) {
+    int rank = 0;
+    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+    std::fprintf(stderr, "mlsls-bench rising_bubble: error on rank %d: %s\n", rank, e.what());
+    std::fflush(stderr);
+    MPI_Abort(PETSC_COMM_WORLD, 3);
+  }
+  return 3;
+}
 
 int tracking(int argc, char** argv) {
   mlsls::bench::TrackingBenchOptions options;
@@ -155,6 +184,8 @@ int main(int argc, char** argv) {
     status = advect(argc - 2, argv + 2);
   } else if (which == "tracking") {
     status = tracking(argc - 2, argv + 2);
+  } else if (which == "rising_bubble") {
+    status = rising_bubble(argc - 2, argv + 2);
   } else {
     std::fprintf(stderr, "mlsls-bench: unknown case '%s'\n%s", which.c_str(), kUsage);
   }

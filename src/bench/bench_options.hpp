@@ -5,6 +5,7 @@
 #include <mpi.h>
 #include <petscsys.h>
 
+#include <cstdarg>
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -54,7 +55,25 @@ class ScopedOptions {
   PetscOptions options_ = nullptr;
 };
 
-// Writes `text` on rank 0 of PETSC_COMM_WORLD and flushes it.
+// While a case runs, PetscPrintf to stdout (the Simulation's set-up line) goes to stderr, so
+// that stdout holds the JSON lines alone.
+inline PetscErrorCode (*petsc_vfprintf)(FILE*, const char[], va_list) = nullptr;
+inline PetscErrorCode vfprintf_to_stderr(FILE* fd, const char format[], va_list arguments) {
+  return petsc_vfprintf(fd == PETSC_STDOUT ? stderr : fd, format, arguments);
+}
+class StdoutToStderr {
+ public:
+  StdoutToStderr() {
+    petsc_vfprintf = PetscVFPrintf;
+    PetscVFPrintf = vfprintf_to_stderr;
+  }
+  ~StdoutToStderr() { PetscVFPrintf = petsc_vfprintf; }
+  StdoutToStderr(const StdoutToStderr&) = delete;
+  StdoutToStderr& operator=(const StdoutToStderr&) = delete;
+};
+
+// Writes `text` on rank 0 of PETSC_COMM_WORLD and flushes it (not through PetscFPrintf,
+// which StdoutToStderr redirects).
 inline void emit(std::FILE* out, const std::string& text) {
   int rank = 0;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdarg>
 #include <optional>
 #include <sstream>
 
@@ -31,25 +30,6 @@ const char* const kCases[] = {"zalesak", "single_vortex", "enright", "four_regio
 constexpr double kRegionsPerimeterRadius = 0.48;  // n r
 constexpr long kRegionsDefaultCells = 512;
 constexpr long kRegionsDefaultSteps = 20;
-
-// While a case runs, PetscPrintf to stdout (the Simulation's set-up line) goes to stderr, so
-// that stdout holds the JSON lines alone.
-PetscErrorCode (*petsc_vfprintf)(FILE*, const char[], va_list) = nullptr;
-PetscErrorCode vfprintf_to_stderr(FILE* fd, const char format[], va_list arguments) {
-  return petsc_vfprintf(fd == PETSC_STDOUT ? stderr : fd, format, arguments);
-}
-class StdoutToStderr {
- public:
-  StdoutToStderr() {
-    petsc_vfprintf = PetscVFPrintf;
-    PetscVFPrintf = vfprintf_to_stderr;
-  }
-  ~StdoutToStderr() { PetscVFPrintf = petsc_vfprintf; }
-  StdoutToStderr(const StdoutToStderr&) = delete;
-  StdoutToStderr& operator=(const StdoutToStderr&) = delete;
-};
-
-// Writes `text` on rank 0 (not through PetscFPrintf, which StdoutToStderr redirects).
 
 struct CaseRun {
   std::string name;

@@ -66,6 +66,9 @@ class Simulation {
   const std::vector<TopologyEvent>& topology_events() const { return topology_events_; }
   // Seconds per stage so far, the largest over the ranks for each stage (collective).
   StageTimes stage_times() const;
+  // The gas regions but the ambient as one body (bubble.csv's row): refreshes the region
+  // table and extracts the surfaces. Collective. (write_output.cpp)
+  GasBody gas_body();
   double time() const { return time_; }
   PetscInt step_index() const { return step_; }
   // True when some enabled stage changes the state (false until the tracker or the flow
@@ -149,7 +152,6 @@ class Simulation {
   std::unique_ptr<ViscousDiffusion> viscous_;  // only where a phase has a viscosity
   PetscInt viscous_iterations_ = 0;
   std::unique_ptr<BubbleCsv> bubble_csv_;      // -bubble_csv
-  GasBody gas_body();                          // write_output.cpp
   PetscLogStage stage_viscosity_ = 0;
   Vec face_density_ = nullptr;       // rho_f of the projection
   Vec face_jump_ = nullptr;          // [p] = k gamma kappa on interface faces
