@@ -47,7 +47,9 @@ Simulation::Simulation(MPI_Comm comm, const Parameters& parameters)
     create(grid_->face_dm(), "face_density", &face_density_);
     create(grid_->face_dm(), "face_jump", &face_jump_);
     create(grid_->cell_dm(), "target_divergence", &target_divergence_);
-    projection_ = std::make_unique<PressureProjection>(*grid_);
+    PressureProjectionParameters pressure;
+    pressure.reuse_steps = parameters_.pressure_reuse_steps;
+    projection_ = std::make_unique<PressureProjection>(*grid_, pressure);
     if (parameters_.liquid_viscosity > 0.0 || parameters_.gas_viscosity > 0.0)
       viscous_ = std::make_unique<ViscousDiffusion>(*grid_, parameters_.walls);
     if (parameters_.bubble_csv) bubble_csv_ = std::make_unique<BubbleCsv>(comm, parameters_.output_dir);

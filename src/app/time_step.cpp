@@ -7,8 +7,39 @@
 #include "mlsls/app/simulation.hpp"
 #include "mlsls/core/error.hpp"
 #include "mlsls/flow/prescribed_velocity.hpp"
+#include "mlsls/grid/dmda_arrays.hpp"
 
 namespace mlsls {
+namespace {
+
+// Whether two gas regions share a cell face anywhere (a film). Collective.
+bool gas_regions_touch(const Grid& grid, Vec chi, const RegionTable& regions) {
+  const int dim = grid.dim();
+  LocalCopy local(grid.cell_dm(), chi, -1.0);
+  const ArrayBox cells = ghosted_box(grid.cell_dm(), dim);
+  const CellRange& owned = grid.owned();
+  auto gas_region = [&](PetscInt i, PetscInt j, PetscInt k) {
+    const long r = std::lround(PetscRealPart(local.values()[cells.index(i, j, k)]));
+    return has_phase(regions, r, Phase::gas) ? r : -1L;
+  };
+  int touch = 0;
+  for (PetscInt k = owned.begin[2]; k < owned.end[2] && !touch; ++k)
+    for (PetscInt j = owned.begin[1]; j < owned.end[1] && !touch; ++j)
+      for (PetscInt i = owned.begin[0]; i < owned.end[0] && !touch; ++i) {
+        const long here = gas_region(i, j, k);
+        if (here < 0) continue;
+        const PetscInt next[3][3] = {{i + 1, j, k}, {i, j + 1, k}, {i, j, k + 1}};
+        for (int d = 0; d < dim && !touch; ++d) {
+          if (next[d][d] >= grid.cells()[d]) continue;
+          const long there = gas_region(next[d][0], next[d][1], next[d][2]);
+          touch = there >= 0 && there != here;
+        }
+      }
+  MPI_Allreduce(MPI_IN_PLACE, &touch, 1, MPI_INT, MPI_LOR, grid.comm());
+  return touch != 0;
+}
+
+}  // namespace
 
 Simulation::TimeStep Simulation::compute_time_step() const {
   const Parameters& p = parameters_;
@@ -54,7 +85,9 @@ Simulation::TimeStep Simulation::compute_time_step() const {
   if (max_speed > 0.0) limit(p.cfl * h / max_speed, "the advection CFL limit");
   if (p.flow) {
     // Capillary waves (Brackbill et al.): dt <= sqrt((rho_1 + rho_2) h^3 / (4 pi k gamma)) for
-    // each kind of interface the scene has: liquid-gas (k = 1), and gas-gas films (k = 2).
+    // each kind of interface the grid has: liquid-gas (k = 1), and gas-gas films (k = 2) where
+    // two gas regions touch. (Counting regions was not enough: a piece of gas split off a
+    // rising bubble in liquid cut the step 32-fold, a limit for a film that did not exist.)
     if (p.surface_tension > 0.0) {
       int gas = 0, liquid = 0;
       for (const Region& r : regions_.rows()) (r.phase == Phase::gas ? gas : liquid) += 1;
@@ -64,7 +97,7 @@ Simulation::TimeStep Simulation::compute_time_step() const {
       if (gas > 0 && liquid > 0)
         speed_free_limit(capillary(p.liquid_density + p.gas_density, 1),
                          "the liquid-gas capillary limit sqrt((rho_l + rho_g) h^3 / (4 pi gamma))");
-      if (gas > 1)
+      if (gas > 1 && gas_regions_touch(*grid_, chi_, regions_))
         speed_free_limit(capillary(2.0 * p.gas_density, 2),
                          "the gas-gas film capillary limit sqrt(2 rho_g h^3 / (8 pi gamma))");
     }

@@ -17,15 +17,18 @@
 namespace mlsls::bench {
 namespace {
 
-// Hysing et al. (2009), Tables 4 and 8: the finest-grid values of the three codes' consensus.
+// Hysing et al. (2009): the finest-grid values (VALIDATION.md). Case 2's rise velocity has
+// two maxima; the reference is the first (t 0.73), sought before t = 1.5, ahead of the second
+// (t ~ 2) and of the skirt's breakup, where the reference codes part.
 struct Reference {
   double c_min, t_c_min;  // case 2 has no agreed circularity minimum: NaN
   double v_max, t_v_max;
   double y_end;
+  double v_window;  // s: V_max is the largest rise velocity up to this time
 };
 Reference reference_of(long which) {
-  if (which == 1) return {0.9013, 1.9041, 0.2417, 0.9213, 1.0813};
-  return {NAN, NAN, 0.2524, 0.7332, 1.1380};
+  if (which == 1) return {0.9013, 1.9041, 0.2417, 0.9213, 1.0813, INFINITY};
+  return {NAN, NAN, 0.2524, 0.7332, 1.1380, 1.5};
 }
 
 struct Result {
@@ -67,13 +70,15 @@ Result run_case(long which, long n, const RisingBubbleBenchOptions& options, int
   r.which = which;
   r.n = n;
   r.h = simulation.grid().h();
+  const Reference ref = reference_of(which);
   const double volume0 = simulation.gas_body().volume;
   double y = 0, volume = volume0;
   while (simulation.time() < p.end_time * (1 - 1e-12)) {
     simulation.step();
     const GasBody body = simulation.gas_body();
     if (body.circularity < r.c_min) r.c_min = body.circularity, r.t_c_min = simulation.time();
-    if (body.velocity[1] > r.v_max) r.v_max = body.velocity[1], r.t_v_max = simulation.time();
+    if (body.velocity[1] > r.v_max && simulation.time() <= ref.v_window)
+      r.v_max = body.velocity[1], r.t_v_max = simulation.time();
     y = body.centroid[1];
     volume = body.volume;
   }
@@ -85,7 +90,6 @@ Result run_case(long which, long n, const RisingBubbleBenchOptions& options, int
   const double steps = static_cast<double>(std::max<long>(1, r.steps));
   r.s_per_step = seconds.step / steps;
   r.wall = MPI_Wtime() - wall_start;
-  const Reference ref = reference_of(which);
   std::ostringstream line;
   line << "{\"case\":\"rising_bubble_" << which << "\",\"h\":" << number(r.h)
        << ",\"cells\":[" << n << "," << 2 * n << "],\"ranks\":" << ranks

@@ -1,7 +1,7 @@
 // `mlsls-bench rising_bubble`: the viscous rising-bubble benchmarks of Hysing et al. (2009)
 // (VALIDATION.md "With optional viscosity"), inputs/validation/rising_bubble_case{1,2}.opts
 // at each resolution: one JSON line per case and h with the extrema of the circularity and
-// the rise velocity and their times, the centroid height at the end, each against the
+// the rise velocity (case 2: its first maximum, before t = 1.5) and their times, the centroid height at the end, each against the
 // reference, and the time per step of each stage; then one line per case with the ratio of
 // the errors of successive resolutions (about 2 for first order, 4 for second).
 #pragma once

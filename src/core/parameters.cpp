@@ -73,6 +73,7 @@ const char* const kNumericOptions[] = {"-dim",
                                        "-liquid_density",
                                        "-gas_density",
                                        "-surface_tension",
+                                       "-pressure_reuse_steps",
                                        "-liquid_viscosity",
                                        "-gas_viscosity",
                                        "-vortex_period",
@@ -241,6 +242,11 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
                                "Smallest radius of curvature of a surface-tension jump (cells): "
                                "|kappa| <= (dim - 1) / (R_min h)",
                                nullptr, p.curvature_min_radius, &p.curvature_min_radius, nullptr));
+    PetscCall(PetscOptionsInt("-pressure_reuse_steps",
+                              "Steps one pressure preconditioner may serve while the densities "
+                              "change (rebuilt sooner when a solve needs twice the iterations); "
+                              "0: rebuilt whenever they change",
+                              nullptr, p.pressure_reuse_steps, &p.pressure_reuse_steps, nullptr));
     PetscCall(PetscOptionsEList("-velocity_limiter",
                                 "MacCormack limiter of the velocity advection: none, clamp to the "
                                 "stencil's bounds, or revert to semi-Lagrangian there",
@@ -409,6 +415,7 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   require(p.liquid_density > 0, "-liquid_density: must be positive");
   require(p.gas_density > 0, "-gas_density: must be positive");
   require(p.surface_tension >= 0, "-surface_tension: must be >= 0");
+  require(p.pressure_reuse_steps >= 0, "-pressure_reuse_steps: must be >= 0");
   require(p.liquid_viscosity >= 0, "-liquid_viscosity: must be >= 0");
   require(p.gas_viscosity >= 0, "-gas_viscosity: must be >= 0");
   require(p.flow || (p.liquid_viscosity == 0 && p.gas_viscosity == 0),

@@ -342,7 +342,19 @@ PressureSolveStats PressureProjection::project(double dt, Vec face_velocity, Vec
   if (!operator_current_) {
     assemble_operator();
     MLSLS_CALL(KSPSetOperators(ksp_, operator_, operator_));
+    // The preconditioner of an earlier density field stays a good one for a few steps (the
+    // densities change only at the moving interfaces), and its set-up is most of a 2D
+    // step's projection; CG keeps the tolerance with it, at a few more iterations.
+    const bool reuse = has_preconditioner_ && !preconditioner_stale_ &&
+                       preconditioner_age_ < parameters_.reuse_steps;
+    MLSLS_CALL(KSPSetReusePreconditioner(ksp_, reuse ? PETSC_TRUE : PETSC_FALSE));
     MLSLS_CALL(KSPSetUp(ksp_));
+    if (!reuse) {
+      has_preconditioner_ = true;
+      preconditioner_age_ = 0;
+      preconditioner_stale_ = false;
+      stats.preconditioner_rebuilt = true;
+    }
     operator_current_ = true;
     stats.operator_rebuilt = true;
     stats.setup_seconds = elapsed_since(start);
@@ -361,6 +373,9 @@ PressureSolveStats PressureProjection::project(double dt, Vec face_velocity, Vec
     throw StepFailure(std::string("pressure solve diverged: ") + KSPConvergedReasons[reason] +
                       " after " + std::to_string(stats.iterations) +
                       " iterations");
+  if (preconditioner_age_ == 0) fresh_iterations_ = stats.iterations;
+  if (stats.iterations > 2 * fresh_iterations_ + 2) preconditioner_stale_ = true;
+  ++preconditioner_age_;
   if (constants_) MLSLS_CALL(MatNullSpaceRemove(constants_, pressure));  // zero mean
   Vec residual = nullptr;
   MLSLS_CALL(VecDuplicate(rhs_, &residual));

@@ -90,6 +90,9 @@ struct Parameters {
   // stencil's bounds (the default: the only one that keeps an inviscid oscillating drop's
   // energy from growing; see flow_step.cpp).
   PetscInt velocity_limiter = 2;
+  // Steps one pressure preconditioner may serve while the face densities change
+  // (PressureProjectionParameters::reuse_steps); 0: rebuilt whenever they change.
+  PetscInt pressure_reuse_steps = 0;
   // MLS kernel radius (cells) of the curvature fits of the surface-tension jumps; the
   // tracking's own fits keep -tracking_mls_radius. Wider than the tracking's 2: the
   // curvature of moving particles is noise-limited (see flow_step.cpp).

@@ -24,6 +24,10 @@ struct PressureProjectionParameters {
   bool open_top = false;  // true: p = 0 on the upper wall of the last axis (open to the air,
                           // normal velocity free there); false: closed box, u.n = 0 everywhere
   double rtol = 1e-10;    // default relative residual tolerance; -pressure_ksp_rtol overrides
+  // Steps a preconditioner may serve while the face densities change (the operator itself is
+  // always current): 0 rebuilds it whenever they change. It is rebuilt sooner when a solve
+  // takes more than twice the iterations of the first solve after its set-up, plus 2.
+  PetscInt reuse_steps = 0;
 };
 
 // What one solve did, identical on every rank.
@@ -32,6 +36,7 @@ struct PressureSolveStats {
   double residual_norm = 0.0;  // true residual ||b - A p||_2 after the solve
   double rhs_norm = 0.0;       // ||b||_2
   bool operator_rebuilt = false;
+  bool preconditioner_rebuilt = false;
   double setup_seconds = 0.0;  // assembly and preconditioner set-up (zero when reused)
   double solve_seconds = 0.0;  // KSPSolve and the velocity update
 };
@@ -104,6 +109,10 @@ class PressureProjection {
   Vec local_face_density_ = nullptr;  // ghosted, for the faces of neighbouring cells
   bool operator_current_ = false;
   bool has_face_density_ = false;
+  bool has_preconditioner_ = false;
+  PetscInt preconditioner_age_ = 0;     // solves since its set-up
+  PetscInt fresh_iterations_ = 0;       // iterations of the first of them
+  bool preconditioner_stale_ = false;   // the last solve took too many iterations
 };
 
 }  // namespace mlsls
