@@ -164,6 +164,21 @@ void Simulation::step() {
   if (!(time_step.stable > 0.0) || !std::isfinite(time_step.stable))
     throw StepFailure("stage time_step: dt = " + std::to_string(time_step.stable) + " s from " +
                       time_step.limit + " (check the densities, -surface_tension and -gravity)");
+  // A blown-up velocity does not always overflow: the CFL limit shrinks the step with it and
+  // the run crawls on (a satellite bubble of light gas reached 1e14 m/s in 5000 steps of
+  // 1e-12 s). No flow crosses 100 cells in a step that capillary waves and gravity allow.
+  constexpr double kRunawayCells = 100.0;
+  if (time_step.runaway_cells > kRunawayCells) {
+    const long region = region_of_fastest_face();
+    const std::string where =
+        region >= 0 && region < static_cast<long>(regions_.size())
+            ? " in region " + std::to_string(region) + " (" + regions_[region].origin + ")"
+            : std::string();
+    throw StepFailure("stage time_step: the velocity blew up" + where + ", max |u| = " +
+                      std::to_string(time_step.max_speed) + " m/s would cross " +
+                      std::to_string(time_step.runaway_cells) +
+                      " cells in one step of the capillary/gravity limits");
+  }
   if (!(dt_ > 0.0))
     throw RunError("step " + std::to_string(step_ + 1) +
                    ": no time left to -end_time (t = " + std::to_string(time_) + " s)");
@@ -256,20 +271,51 @@ void Simulation::track_interfaces() {
   }
 }
 
-void Simulation::check_finite(const char* stage) const {
+PetscInt Simulation::owned_cell_of_entry(bool faces, PetscInt entry) const {
   const CellRange& cells = grid_->owned();
+  PetscInt corner[3] = {0, 0, 0}, size[3] = {1, 1, 1};
+  MLSLS_CALL(DMDAGetCorners(faces ? grid_->face_dm() : grid_->cell_dm(), &corner[0], &corner[1],
+                            &corner[2], &size[0], &size[1], &size[2]));
+  const PetscInt point = entry / (faces ? grid_->dim() : 1);
+  PetscInt c[3] = {point % size[0], (point / size[0]) % size[1], point / (size[0] * size[1])};
+  for (int d = 0; d < 3; ++d)
+    c[d] = std::clamp(c[d] + corner[d], cells.begin[d], cells.end[d] - 1) - cells.begin[d];
   const PetscInt nx = cells.end[0] - cells.begin[0], ny = cells.end[1] - cells.begin[1];
+  return (c[2] * ny + c[1]) * nx + c[0];
+}
+
+long Simulation::region_of_fastest_face() const {
+  // This rank's fastest face, then over the ranks the region of the fastest of all.
+  const PetscScalar* u = nullptr;
+  const PetscScalar* chi = nullptr;
+  PetscInt n = 0;
+  MLSLS_CALL(VecGetLocalSize(face_velocity_, &n));
+  MLSLS_CALL(VecGetArrayRead(face_velocity_, &u));
+  MLSLS_CALL(VecGetArrayRead(chi_, &chi));
+  struct {
+    double speed;
+    int region;
+  } fastest = {-1.0, -1};
+  for (PetscInt e = 0; e < n; ++e) {
+    const double speed = std::fabs(PetscRealPart(u[e]));
+    if (!(speed > fastest.speed)) continue;
+    fastest.speed = speed;
+    fastest.region =
+        static_cast<int>(std::lround(PetscRealPart(chi[owned_cell_of_entry(true, e)])));
+  }
+  MLSLS_CALL(VecRestoreArrayRead(chi_, &chi));
+  MLSLS_CALL(VecRestoreArrayRead(face_velocity_, &u));
+  MPI_Allreduce(MPI_IN_PLACE, &fastest, 1, MPI_DOUBLE_INT, MPI_MAXLOC, comm_);
+  return fastest.region;
+}
+
+void Simulation::check_finite(const char* stage) const {
   for (Vec v : {face_velocity_, phi_}) {
     PetscReal norm = 0.0;
     MLSLS_CALL(VecNorm(v, NORM_INFINITY, &norm));
     if (std::isfinite(norm)) continue;
     // The region where it first went bad: chi of the cell of this rank's first non-finite
     // entry (a face counts to the cell above it), the smallest such region over the ranks.
-    const bool faces = v == face_velocity_;
-    const int per_point = faces ? grid_->dim() : 1;
-    PetscInt corner[3] = {0, 0, 0}, size[3] = {1, 1, 1};
-    MLSLS_CALL(DMDAGetCorners(faces ? grid_->face_dm() : grid_->cell_dm(), &corner[0], &corner[1],
-                              &corner[2], &size[0], &size[1], &size[2]));
     const PetscScalar* values = nullptr;
     const PetscScalar* chi = nullptr;
     PetscInt n = 0;
@@ -279,11 +325,7 @@ void Simulation::check_finite(const char* stage) const {
     long region = std::numeric_limits<long>::max();
     for (PetscInt e = 0; e < n; ++e) {
       if (std::isfinite(PetscRealPart(values[e]))) continue;
-      const PetscInt point = e / per_point;
-      PetscInt c[3] = {point % size[0], (point / size[0]) % size[1], point / (size[0] * size[1])};
-      for (int d = 0; d < 3; ++d)
-        c[d] = std::clamp(c[d] + corner[d], cells.begin[d], cells.end[d] - 1) - cells.begin[d];
-      region = std::lround(PetscRealPart(chi[(c[2] * ny + c[1]) * nx + c[0]]));
+      region = std::lround(PetscRealPart(chi[owned_cell_of_entry(v == face_velocity_, e)]));
       break;
     }
     MLSLS_CALL(VecRestoreArrayRead(chi_, &chi));

@@ -113,6 +113,8 @@ Simulation::TimeStep Simulation::compute_time_step() const {
   const double control =
       std::isfinite(speed_free) ? std::max(dt, std::min(speed_free, p.max_dt)) : dt;
   TimeStep step{dt, dt, control, binding};
+  step.max_speed = max_speed;
+  if (p.flow) step.runaway_cells = max_speed * std::min(speed_free, p.max_dt) / h;
   const double left = p.end_time - time_;
   // Take the remainder in one step rather than leave a sliver for the next.
   if (dt >= left || left - dt < 1e-6 * dt) step.dt = left;

@@ -98,13 +98,7 @@ void Simulation::write_output() {
 
 GasBody Simulation::gas_body() {
   update_derived_fields();  // region volumes, centroids and mean velocities
-  std::vector<double> measures(regions_.size(), 0.0);
-  if (level_sets_) {
-    std::vector<int> phases;
-    for (const Region& r : regions_.rows()) phases.push_back(static_cast<int>(r.phase));
-    measures = region_measures(
-        comm_, extract_region_surfaces(*grid_, level_sets_->dm(), level_sets_->local(), phases));
-  }
+  const std::vector<double> measures = surface_measures();
   GasBody body;
   for (size_t r = 0; r < regions_.size(); ++r) {
     const Region& region = regions_[r];
@@ -129,15 +123,16 @@ GasBody Simulation::gas_body() {
   return body;
 }
 
+std::vector<double> Simulation::surface_measures() const {
+  if (!level_sets_) return std::vector<double>(regions_.size(), 0.0);
+  std::vector<int> phases;
+  for (const Region& r : regions_.rows()) phases.push_back(static_cast<int>(r.phase));
+  return region_measures(
+      comm_, extract_region_surfaces(*grid_, level_sets_->dm(), level_sets_->local(), phases));
+}
+
 Energy Simulation::energy() const {
-  std::vector<double> measures(regions_.size(), 0.0);
-  if (level_sets_) {
-    std::vector<int> phases;
-    for (const Region& r : regions_.rows()) phases.push_back(static_cast<int>(r.phase));
-    measures = region_measures(
-        comm_, extract_region_surfaces(*grid_, level_sets_->dm(), level_sets_->local(), phases));
-  }
-  return energy_of(measures);
+  return energy_of(surface_measures());
 }
 
 Energy Simulation::energy_of(const std::vector<double>& region_measures) const {

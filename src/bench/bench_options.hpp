@@ -36,6 +36,32 @@ bool parse_value(const std::string& text, T& value) {
   return static_cast<bool>(field >> value) && field.eof();
 }
 
+// Walks the "-key value" pairs of a case's arguments: handle(key, value, ok) returns false for
+// an unknown key and clears `ok` for a bad value. False, with `error` set, at the first
+// malformed pair, unknown key or bad value.
+template <typename Handle>
+bool parse_key_values(int argc, const char* const* argv, std::string& error, Handle handle) {
+  for (int i = 0; i < argc; ++i) {
+    std::string key = argv[i];
+    if (key.size() < 2 || key[0] != '-' || i + 1 >= argc) {
+      error = "expected -key value, got '" + key + "'";
+      return false;
+    }
+    key = key.substr(1);
+    const std::string value = argv[++i];
+    bool ok = true;
+    if (!handle(key, value, ok)) {
+      error = "unknown option -" + key;
+      return false;
+    }
+    if (!ok) {
+      error = "bad value '" + value + "' for -" + key;
+      return false;
+    }
+  }
+  return true;
+}
+
 // PETSc options for the length of one case, as `mlsls` reads them.
 class ScopedOptions {
  public:

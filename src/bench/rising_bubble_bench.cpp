@@ -120,15 +120,8 @@ Result run_case(long which, long n, const RisingBubbleBenchOptions& options, int
 
 bool parse_rising_bubble_bench_args(int argc, const char* const* argv,
                                     RisingBubbleBenchOptions& options, std::string& error) {
-  for (int i = 0; i < argc; ++i) {
-    std::string key = argv[i];
-    if (key.size() < 2 || key[0] != '-' || i + 1 >= argc) {
-      error = "expected -key value, got '" + key + "'";
-      return false;
-    }
-    key = key.substr(1);
-    const std::string value = argv[++i];
-    bool ok = true;
+  return parse_key_values(argc, argv, error, [&](const std::string& key, const std::string& value,
+                                                 bool& ok) {
     if (key == "cases") {
       ok = parse_list(value, options.cases);
       for (long c : options.cases) ok &= c == 1 || c == 2;
@@ -146,15 +139,10 @@ bool parse_rising_bubble_bench_args(int argc, const char* const* argv,
       ok = parse_value(value, table) && (table == 0 || table == 1);
       options.table = table == 1;
     } else {
-      error = "unknown option -" + key;
       return false;
     }
-    if (!ok) {
-      error = "bad value '" + value + "' for -" + key;
-      return false;
-    }
-  }
-  return true;
+    return true;
+  });
 }
 
 int run_rising_bubble_bench(const RisingBubbleBenchOptions& options, std::FILE* out) {

@@ -233,15 +233,8 @@ std::string lattice_of_disks(long n) {
 
 bool parse_tracking_bench_args(int argc, const char* const* argv, TrackingBenchOptions& options,
                                std::string& error) {
-  for (int i = 0; i < argc; ++i) {
-    std::string key = argv[i];
-    if (key.size() < 2 || key[0] != '-' || i + 1 >= argc) {
-      error = "expected -key value, got '" + key + "'";
-      return false;
-    }
-    key = key.substr(1);
-    const std::string value = argv[++i];
-    bool ok = true;
+  const bool parsed = parse_key_values(argc, argv, error, [&](const std::string& key,
+                                                              const std::string& value, bool& ok) {
     if (key == "cases") {
       ok = parse_list(value, options.cases);
     } else if (key == "grid_cells") {
@@ -263,14 +256,11 @@ bool parse_tracking_bench_args(int argc, const char* const* argv, TrackingBenchO
       ok = parse_value(value, table) && (table == 0 || table == 1);
       options.table = table == 1;
     } else {
-      error = "unknown option -" + key;
       return false;
     }
-    if (!ok) {
-      error = "bad value '" + value + "' for -" + key;
-      return false;
-    }
-  }
+    return true;
+  });
+  if (!parsed) return false;
   for (const std::string& name : options.cases)
     if (std::find(std::begin(kCases), std::end(kCases), name) == std::end(kCases)) {
       error = "unknown case '" + name +

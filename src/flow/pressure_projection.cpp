@@ -127,6 +127,8 @@ PressureProjection::PressureProjection(const Grid& grid,
   MLSLS_CALL(DMSetUp(pressure_dm_));
   MLSLS_CALL(DMCreateMatrix(pressure_dm_, &operator_));
   MLSLS_CALL(MatSetOption(operator_, MAT_SYMMETRIC, PETSC_TRUE));
+  // Each rank sets only its own rows: assembly then skips the exchange of off-rank entries.
+  MLSLS_CALL(MatSetOption(operator_, MAT_NO_OFF_PROC_ENTRIES, PETSC_TRUE));
   MLSLS_CALL(DMCreateGlobalVector(pressure_dm_, &rhs_));
   MLSLS_CALL(DMCreateGlobalVector(grid.face_dm(), &face_density_));
   MLSLS_CALL(DMCreateLocalVector(grid.face_dm(), &local_face_density_));

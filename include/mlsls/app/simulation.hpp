@@ -5,6 +5,7 @@
 #include <petscvec.h>
 
 #include <memory>
+#include <vector>
 #include <string>
 
 #include "mlsls/core/parameters.hpp"
@@ -85,6 +86,10 @@ class Simulation {
     double stable;      // before the cut to -end_time
     double control;     // divergence control's gain step: stable, or the speed-free bound
     const char* limit;  // the bound that set `stable`, for messages
+    // Cells the fastest face would cross in one speed-free step (capillary, gravity, -max_dt):
+    // far above 1 only when the velocity has blown up (0 without -flow).
+    double runaway_cells = 0.0;
+    double max_speed = 0.0;  // m/s
   };
   TimeStep compute_time_step() const;        // time_step.cpp
   void apply_prescribed_velocity(double t);  // simulation.cpp (flow/prescribed_velocity)
@@ -94,6 +99,11 @@ class Simulation {
   // Throws StepFailure naming the step, the stage, the field and the region of its first
   // non-finite value (collective).
   void check_finite(const char* stage) const;
+  long region_of_fastest_face() const;  // collective
+  // This rank's cell (flat owned index) of entry `entry` of a global face-DM (faces) or
+  // cell-DM vector; a face counts to the cell above it, clamped to this rank's cells.
+  PetscInt owned_cell_of_entry(bool faces, PetscInt entry) const;
+  std::vector<double> surface_measures() const;  // per region, marching squares/tetrahedra
   // The state of the last good step (run() keeps it so that a failing step can write it).
   void save_good_state();
   void restore_good_state();
