@@ -3,8 +3,8 @@
 // against exact answers. A divergence-free box mode with free-slip walls is an eigenvector
 // of the discrete operator (2D and 3D), so it decays by exactly 1 / (1 + dt nu lambda_h);
 // with no-slip walls the operator matches mu times the Laplacian to second order; a rigid
-// rotation (D(u) = 0) feels no stress across a viscosity jump of 100; the matrix is
-// symmetric. Same answers on any rank count.
+// rotation (D(u) = 0) feels no stress across a viscosity jump of 100 (2D and 3D); the matrix
+// is symmetric. Same answers on any rank count.
 #include <gtest/gtest.h>
 
 #include <petscdmda.h>
@@ -176,26 +176,35 @@ TEST(ViscousDiffusion, NoSlipWallsGiveTheLaplacianToSecondOrder) {
 }
 
 // A rigid rotation about the box centre has D(u) = 0: no viscous stress wherever mu is, here
-// 1 outside and 100 inside a disk (region 1) of radius 0.25. Over a step of dt = 1e-8, faces
-// farther than 4 cells from the walls (whose zero normal velocity the rotation violates) must
-// not move by more than 1e-3 of what a unit strain rate would give, dt mu_max / h^2 * |u|.
-TEST(ViscousDiffusion, RigidRotationFeelsNoStressAcrossAViscosityJump) {
-  ViscousCase s("-dim 2 -grid_cells 32");
+// 1 outside and 100 inside a disk (sphere in 3D; region 1) of radius 0.25. In 3D the axis is
+// (1, 2, 3), so that every pair of components meets on the edges. Over a step of dt = 1e-8,
+// faces farther than 4 cells from the walls (whose zero normal velocity the rotation
+// violates) must not move by more than 1e-3 of what a unit strain rate would give,
+// dt mu_max / h^2 * |u|.
+void check_rigid_rotation(int dim, int cells) {
+  ViscousCase s("-dim " + std::to_string(dim) + " -grid_cells " + std::to_string(cells));
   const double dt = 1e-8, h = s.grid.h(), mu_in = 100.0;
   {
     PetscScalar* a = nullptr;
     MLSLS_CALL(VecGetArray(s.chi, &a));
     const CellRange& o = s.grid.owned();
     long n = 0;
-    for (PetscInt j = o.begin[1]; j < o.end[1]; ++j)
-      for (PetscInt i = o.begin[0]; i < o.end[0]; ++i) {
-        const auto x = s.grid.cell_centre(i, j, 0);
-        a[n++] = std::hypot(x[0] - 0.5, x[1] - 0.5) < 0.25 ? 1.0 : 0.0;
-      }
+    for (PetscInt k = o.begin[2]; k < o.end[2]; ++k)
+      for (PetscInt j = o.begin[1]; j < o.end[1]; ++j)
+        for (PetscInt i = o.begin[0]; i < o.end[0]; ++i) {
+          const auto x = s.grid.cell_centre(i, j, k);
+          double r2 = 0.0;
+          for (int d = 0; d < dim; ++d) r2 += (x[d] - 0.5) * (x[d] - 0.5);
+          a[n++] = std::sqrt(r2) < 0.25 ? 1.0 : 0.0;
+        }
     MLSLS_CALL(VecRestoreArray(s.chi, &a));
   }
-  const Field rotation = [](int c, const std::array<double, 3>& x) {
-    return c == 0 ? -(x[1] - 0.5) : x[0] - 0.5;
+  const double w[3] = {dim == 3 ? 1.0 : 0.0, dim == 3 ? 2.0 : 0.0, dim == 3 ? 3.0 : 1.0};
+  const Field rotation = [&](int c, const std::array<double, 3>& x) {
+    const double r[3] = {x[0] - 0.5, x[1] - 0.5, dim == 3 ? x[2] - 0.5 : 0.0};
+    const double u[3] = {w[1] * r[2] - w[2] * r[1], w[2] * r[0] - w[0] * r[2],
+                         w[0] * r[1] - w[1] * r[0]};
+    return u[c];
   };
   s.set_velocity(rotation);
   s.set_density(1.0);
@@ -204,14 +213,23 @@ TEST(ViscousDiffusion, RigidRotationFeelsNoStressAcrossAViscosityJump) {
   const double moved = s.worst_difference(rotation, 4);
   const double scale = dt * mu_in / (h * h) * 0.5;
   if (testing::rank() == 0)
-    std::printf("rigid rotation across mu 1 | 100: largest change %.2e of the strain scale %.2e\n",
-                moved, scale);
+    std::printf("rigid rotation %dD across mu 1 | 100: largest change %.2e of the strain scale "
+                "%.2e\n",
+                dim, moved, scale);
   EXPECT_LT(moved, 1e-3 * scale);
   Mat A = nullptr;
   MLSLS_CALL(KSPGetOperators(viscous.ksp(), &A, nullptr));
   PetscBool symmetric = PETSC_FALSE;
   MLSLS_CALL(MatIsSymmetric(A, 1e-12, &symmetric));
   EXPECT_TRUE(symmetric);
+}
+
+TEST(ViscousDiffusion, RigidRotationFeelsNoStressAcrossAViscosityJump2D) {
+  check_rigid_rotation(2, 32);
+}
+
+TEST(ViscousDiffusion, RigidRotationFeelsNoStressAcrossAViscosityJump3D) {
+  check_rigid_rotation(3, 16);
 }
 
 }  // namespace
