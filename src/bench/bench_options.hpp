@@ -62,6 +62,25 @@ bool parse_key_values(int argc, const char* const* argv, std::string& error, Han
   return true;
 }
 
+// The keys every run-driving case takes: -inputs DIR, -output_dir DIR, -table 0|1. True when
+// `key` is one of them (`ok` cleared for a bad value).
+inline bool parse_shared_key(const std::string& key, const std::string& value,
+                             std::string& inputs, std::string& output_dir, bool& table,
+                             bool& ok) {
+  if (key == "inputs") {
+    inputs = value;
+  } else if (key == "output_dir") {
+    output_dir = value;
+  } else if (key == "table") {
+    int flag = 1;
+    ok = parse_value(value, flag) && (flag == 0 || flag == 1);
+    table = flag == 1;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 // PETSc options for the length of one case, as `mlsls` reads them.
 class ScopedOptions {
  public:

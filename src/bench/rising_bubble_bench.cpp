@@ -130,16 +130,8 @@ bool parse_rising_bubble_bench_args(int argc, const char* const* argv,
       for (long n : options.resolutions) ok &= n >= 8;
     } else if (key == "end_time") {
       ok = parse_value(value, options.end_time) && options.end_time > 0;
-    } else if (key == "inputs") {
-      options.inputs = value;
-    } else if (key == "output_dir") {
-      options.output_dir = value;
-    } else if (key == "table") {
-      int table = 1;
-      ok = parse_value(value, table) && (table == 0 || table == 1);
-      options.table = table == 1;
     } else {
-      return false;
+      return parse_shared_key(key, value, options.inputs, options.output_dir, options.table, ok);
     }
     return true;
   });

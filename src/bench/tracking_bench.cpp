@@ -247,16 +247,8 @@ bool parse_tracking_bench_args(int argc, const char* const* argv, TrackingBenchO
       ok = parse_value(value, options.output_every) && options.output_every >= 0;
     } else if (key == "region_counts") {
       ok = parse_list(value, options.region_counts);
-    } else if (key == "inputs") {
-      options.inputs = value;
-    } else if (key == "output_dir") {
-      options.output_dir = value;
-    } else if (key == "table") {
-      int table = 1;
-      ok = parse_value(value, table) && (table == 0 || table == 1);
-      options.table = table == 1;
     } else {
-      return false;
+      return parse_shared_key(key, value, options.inputs, options.output_dir, options.table, ok);
     }
     return true;
   });

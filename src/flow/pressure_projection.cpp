@@ -347,15 +347,12 @@ PressureSolveStats PressureProjection::project(double dt, Vec face_velocity, Vec
     // The preconditioner of an earlier density field stays a good one for a few steps (the
     // densities change only at the moving interfaces), and its set-up is most of a 2D
     // step's projection; CG keeps the tolerance with it, at a few more iterations.
-    const bool reuse = has_preconditioner_ && !preconditioner_stale_ &&
-                       preconditioner_age_ < parameters_.reuse_steps;
+    const bool reuse = !preconditioner_stale_ && preconditioner_age_ < parameters_.reuse_steps;
     MLSLS_CALL(KSPSetReusePreconditioner(ksp_, reuse ? PETSC_TRUE : PETSC_FALSE));
     MLSLS_CALL(KSPSetUp(ksp_));
     if (!reuse) {
-      has_preconditioner_ = true;
       preconditioner_age_ = 0;
       preconditioner_stale_ = false;
-      stats.preconditioner_rebuilt = true;
     }
     operator_current_ = true;
     stats.operator_rebuilt = true;

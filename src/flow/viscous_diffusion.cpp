@@ -11,7 +11,6 @@
 #include "mlsls/flow/viscous_diffusion.hpp"
 
 #include <petscdmda.h>
-#include <petsctime.h>
 
 #include <cmath>
 #include <string>
@@ -202,8 +201,6 @@ ViscousSolveStats ViscousDiffusion::diffuse(double dt, Vec face_density, Vec chi
                                             const std::vector<double>& region_viscosity,
                                             Vec face_velocity) {
   ViscousSolveStats stats;
-  PetscLogDouble start = 0.0, end = 0.0;
-  PetscTime(&start);
   assemble(dt, face_density, chi, region_viscosity, face_velocity);
   MLSLS_CALL(KSPSetOperators(ksp_, operator_, operator_));
   MLSLS_CALL(KSPSolve(ksp_, rhs_, face_velocity));
@@ -213,8 +210,6 @@ ViscousSolveStats ViscousDiffusion::diffuse(double dt, Vec face_density, Vec chi
   if (reason < 0)
     throw StepFailure(std::string("viscous solve diverged: ") + KSPConvergedReasons[reason] +
                       " after " + std::to_string(stats.iterations) + " iterations");
-  PetscTime(&end);
-  stats.seconds = end - start;
   return stats;
 }
 

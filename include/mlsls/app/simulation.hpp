@@ -5,8 +5,8 @@
 #include <petscvec.h>
 
 #include <memory>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "mlsls/core/parameters.hpp"
 #include "mlsls/flow/pressure_projection.hpp"

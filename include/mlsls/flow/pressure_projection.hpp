@@ -36,7 +36,6 @@ struct PressureSolveStats {
   double residual_norm = 0.0;  // true residual ||b - A p||_2 after the solve
   double rhs_norm = 0.0;       // ||b||_2
   bool operator_rebuilt = false;
-  bool preconditioner_rebuilt = false;
   double setup_seconds = 0.0;  // assembly and preconditioner set-up (zero when reused)
   double solve_seconds = 0.0;  // KSPSolve and the velocity update
 };
@@ -109,10 +108,9 @@ class PressureProjection {
   Vec local_face_density_ = nullptr;  // ghosted, for the faces of neighbouring cells
   bool operator_current_ = false;
   bool has_face_density_ = false;
-  bool has_preconditioner_ = false;
-  PetscInt preconditioner_age_ = 0;     // solves since its set-up
-  PetscInt fresh_iterations_ = 0;       // iterations of the first of them
-  bool preconditioner_stale_ = false;   // the last solve took too many iterations
+  PetscInt preconditioner_age_ = 0;   // solves since its set-up
+  PetscInt fresh_iterations_ = 0;     // iterations of the first of them
+  bool preconditioner_stale_ = true;  // none yet, or the last solve took too many iterations
 };
 
 }  // namespace mlsls

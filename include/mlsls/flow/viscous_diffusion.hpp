@@ -18,7 +18,6 @@ namespace mlsls {
 // What one solve did, identical on every rank.
 struct ViscousSolveStats {
   PetscInt iterations = 0;
-  double seconds = 0.0;  // assembly, set-up and solve
 };
 
 class ViscousDiffusion {
