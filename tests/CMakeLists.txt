@@ -65,3 +65,6 @@ target_compile_definitions(test_capillary_wave PRIVATE MLSLS_SOURCE_DIR="${CMAKE
 # Hysing's rising bubble (case 1, h = 1/40) runs inputs/validation/rising_bubble_case1.opts.
 mlsls_add_mpi_test(test_rising_bubble SOURCES validation/test_rising_bubble.cpp)
 target_compile_definitions(test_rising_bubble PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# Soap-film equilibria: the default scene's Plateau junctions (inputs/four_bubbles_2d.opts).
+mlsls_add_mpi_test(test_foam SOURCES validation/test_foam.cpp RANKS 1 2)
+target_compile_definitions(test_foam PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
