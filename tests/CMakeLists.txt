@@ -65,6 +65,9 @@ target_compile_definitions(test_capillary_wave PRIVATE MLSLS_SOURCE_DIR="${CMAKE
 # Hysing's rising bubble (case 1, h = 1/40) runs inputs/validation/rising_bubble_case1.opts.
 mlsls_add_mpi_test(test_rising_bubble SOURCES validation/test_rising_bubble.cpp)
 target_compile_definitions(test_rising_bubble PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-# Soap-film equilibria: the default scene's Plateau junctions (inputs/four_bubbles_2d.opts).
+# Soap-film equilibria: the default scene's Plateau junctions (inputs/four_bubbles_2d.opts)
+# and the double bubbles (inputs/validation/double_bubble_2d.opts), each run to t = 3 s at
+# 128^2: about 8 minutes on 1 rank here, so the timeout is raised from 10 to 30 minutes.
 mlsls_add_mpi_test(test_foam SOURCES validation/test_foam.cpp RANKS 1 2)
 target_compile_definitions(test_foam PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_tests_properties(test_foam.np1 test_foam.np2 PROPERTIES TIMEOUT 1800)

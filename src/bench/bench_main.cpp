@@ -4,6 +4,7 @@
 //   mpirun -n 2 mlsls-bench pressure [-dim 3] [-grid_cells 64,128] [-solvers boomeramg,mg]
 //   mpirun -n 2 mlsls-bench advect [-dim 3] [-grid_cells 64,128] [-schemes maccormack]
 //   mpirun -n 2 mlsls-bench rising_bubble [-cases 1,2] [-resolutions 40,80,160]
+//   mpirun -n 2 mlsls-bench foam [-cases plateau,double_unequal] [-resolutions 64,128]
 #include <petscsys.h>
 
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "advect_bench.hpp"
+#include "foam_bench.hpp"
 #include "mlsls/mls/curvature_bench.hpp"
 #include "pressure_bench.hpp"
 #include "rising_bubble_bench.hpp"
@@ -74,7 +76,15 @@ const char kUsage[] =
     "              each stage; then per case the ratios error(h) / error(h/2). Any ranks.\n"
     "              -cases LIST [1,2]  -resolutions LIST (n, h = 1/n) [40,80,160]\n"
     "              -end_time T [3]  -inputs DIR [inputs/validation]\n"
-    "              -output_dir DIR [output/bench_rising_bubble]  -table 0|1\n";
+    "              -output_dir DIR [output/bench_rising_bubble]  -table 0|1\n"
+    "  foam        Soap-film equilibria (VALIDATION.md): the default scene's Plateau\n"
+    "              junctions (collided inviscid to t = 1 s, settled with a viscosity) and\n"
+    "              the unequal (0.2, 0.1 m) and equal (0.15 m) double bubbles, run to t = 3 s:\n"
+    "              worst junction angle against 120 degrees and the wall's curvature against\n"
+    "              1/r2 - 1/r1, averaged from t = 2 s; volume drift; s_per_step. Any ranks.\n"
+    "              -cases LIST  plateau, double_unequal, double_equal [all]\n"
+    "              -resolutions LIST [64,128]  -inputs DIR [inputs]\n"
+    "              -output_dir DIR [output/bench_foam]  -table 0|1\n";
 
 int rising_bubble(int argc, char** argv) {
   mlsls::bench::RisingBubbleBenchOptions options;
@@ -90,6 +100,25 @@ int rising_bubble(int argc, char** argv) {
     int rank = 0;
     MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
     std::fprintf(stderr, "mlsls-bench rising_bubble: error on rank %d: %s\n", rank, e.what());
+    std::fflush(stderr);
+    MPI_Abort(PETSC_COMM_WORLD, 3);
+  }
+  return 3;
+}
+
+int foam(int argc, char** argv) {
+  mlsls::bench::FoamBenchOptions options;
+  std::string error;
+  if (!mlsls::bench::parse_foam_bench_args(argc, argv, options, error)) {
+    PetscFPrintf(PETSC_COMM_WORLD, stderr, "mlsls-bench foam: %s\n%s", error.c_str(), kUsage);
+    return 2;
+  }
+  try {
+    return mlsls::bench::run_foam_bench(options, stdout);
+  } catch (const std::exception& e) {
+    int rank = 0;
+    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+    std::fprintf(stderr, "mlsls-bench foam: error on rank %d: %s\n", rank, e.what());
     std::fflush(stderr);
     MPI_Abort(PETSC_COMM_WORLD, 3);
   }
@@ -186,6 +215,8 @@ int main(int argc, char** argv) {
     status = tracking(argc - 2, argv + 2);
   } else if (which == "rising_bubble") {
     status = rising_bubble(argc - 2, argv + 2);
+  } else if (which == "foam") {
+    status = foam(argc - 2, argv + 2);
   } else {
     std::fprintf(stderr, "mlsls-bench: unknown case '%s'\n%s", which.c_str(), kUsage);
   }

@@ -21,7 +21,7 @@ double cell_size(const Parameters& p, int axis) {
 namespace {
 
 const char* const kPhaseNames[] = {"liquid", "gas"};
-const char* const kSceneNames[] = {"four_bubbles", "primitives", "random_pack"};
+const char* const kSceneNames[] = {"four_bubbles", "primitives", "random_pack", "double_bubble"};
 const char* const kVelocityNames[] = {"none", "solid_rotation", "single_vortex",
                                       "enright_deformation"};
 
@@ -91,6 +91,7 @@ const char* const kNumericOptions[] = {"-dim",
                                        "-scene_radius_max",
                                        "-scene_gap",
                                        "-scene_approach_speed",
+                                       "-scene_double_bubble",
                                        "-output_every",
                                        "-checkpoint_every",
                                        "-tracking_seed_per_cell",
@@ -261,8 +262,10 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
   // Scene.
   {
     PetscInt index = static_cast<PetscInt>(s.preset);
-    PetscCall(PetscOptionsEList("-scene", "Scene: built-in four bubbles, primitives, random pack",
-                                nullptr, kSceneNames, 3, kSceneNames[index], &index, nullptr));
+    PetscCall(PetscOptionsEList("-scene",
+                                "Scene: built-in four bubbles, primitives, random pack, double "
+                                "bubble",
+                                nullptr, kSceneNames, 4, kSceneNames[index], &index, nullptr));
     s.preset = static_cast<ScenePreset>(index);
   }
   PetscCall(read_phase(PetscOptionsObject, "-scene_ambient_phase", "Phase of the ambient region 0",
@@ -321,6 +324,10 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
   PetscCall(PetscOptionsReal("-scene_approach_speed",
                              "four_bubbles: initial speed toward the centre (m/s)", nullptr,
                              s.approach_speed, &s.approach_speed, nullptr));
+  PetscCall(read_real_list(PetscOptionsObject, "-scene_double_bubble",
+                           "double_bubble: outer radii r1,r2 of the two bubbles, centred in the "
+                           "domain along x and joined by a flat wall (m)",
+                           s.double_bubble));
   // Interface tracking.
   {
     TrackingParameters& t = p.tracking;
@@ -502,6 +509,12 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   require(s.radius_min > 0 && s.radius_max >= s.radius_min,
           "-scene_radius_min/-scene_radius_max: need 0 < min <= max");
   require(s.gap >= 0, "-scene_gap: must be >= 0");
+  require(s.double_bubble.size() == 2 && s.double_bubble[0] > 0 && s.double_bubble[1] > 0,
+          "-scene_double_bubble: need two radii r1,r2 > 0, got " + describe(s.double_bubble));
+  PetscBool double_bubble_set = PETSC_FALSE;
+  MLSLS_CALL(PetscOptionsHasName(nullptr, nullptr, "-scene_double_bubble", &double_bubble_set));
+  require(!double_bubble_set || s.preset == ScenePreset::double_bubble,
+          "-scene_double_bubble applies to -scene double_bubble only");
 
   {
     TrackingParameters& t = p.tracking;

@@ -333,4 +333,27 @@ CircleFit fit_film_circle(const InterfaceSnapshot& s, int a, int b,
   return fit_circle(points);
 }
 
+void JunctionAverage::add(const std::vector<Junction>& found, double h) {
+  ++samples_;
+  fewest_ = std::min(fewest_, found.size());
+  for (const Junction& j : found) {
+    Entry* match = nullptr;
+    for (Entry& e : entries_)
+      if (e.regions == j.regions && distance(e.point, j.point) < 4 * h) match = &e;
+    if (!match) {
+      entries_.push_back({j.point, j.regions});
+      match = &entries_.back();
+    }
+    for (int k = 0; k < 3; ++k) match->angle_sum[k] += j.angle_degrees[k];
+    ++match->samples;
+  }
+}
+
+double JunctionAverage::worst_error() const {
+  double worst = 0.0;
+  for (const Entry& e : entries_)
+    for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(e.mean_angle(k) / 120.0 - 1.0));
+  return worst;
+}
+
 }  // namespace mlsls

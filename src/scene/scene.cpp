@@ -59,6 +59,41 @@ void add_four_bubbles(const Parameters& p, Scene& scene) {
   }
 }
 
+// The double bubble (VALIDATION.md "Flow"): two gas bubbles of outer radii r1 >= r2 at rest,
+// centred in the domain along x at the distance of the standard double bubble,
+// d^2 = r1^2 + r2^2 - r1 r2 (outer arcs meeting at 120 degrees), each sphere cut by the
+// plane x = x_j through the circles' intersection, so that a flat wall joins them. For equal
+// bubbles that is the equilibrium; for unequal ones the wall must bend to the curvature
+// 1/r3 = 1/r2 - 1/r1 of the pressure difference, and the rim's angles to 120 degrees.
+void add_double_bubble(const Parameters& p, Scene& scene) {
+  const int dim = static_cast<int>(p.dim);
+  const double r1 = std::max(p.scene.double_bubble[0], p.scene.double_bubble[1]);
+  const double r2 = std::min(p.scene.double_bubble[0], p.scene.double_bubble[1]);
+  const double d = std::sqrt(r1 * r1 + r2 * r2 - r1 * r2);
+  Primitive big, small;
+  big.kind = small.kind = Primitive::Kind::sphere;
+  big.phase = small.phase = Phase::gas;
+  big.radius = r1;
+  small.radius = r2;
+  for (int a = 0; a < dim; ++a) big.centre[a] = small.centre[a] = 0.5 * (p.lower[a] + p.upper[a]);
+  big.centre[0] -= 0.5 * d;
+  small.centre[0] += 0.5 * d;
+  const double wall = big.centre[0] + (d * d + r1 * r1 - r2 * r2) / (2 * d);
+  CutBox beyond, before;  // x > wall (off the big one), x < wall (off the small one)
+  beyond.lower = before.lower = p.lower;
+  beyond.upper = before.upper = p.upper;
+  beyond.lower[0] = before.upper[0] = wall;
+  big.cuts.push_back(beyond);
+  small.cuts.push_back(before);
+  // Each cut-away cap lies inside the other sphere (beyond their common chord), so the
+  // ambient's boundary is that of the two whole spheres.
+  big.cuts_border_primitives = small.cuts_border_primitives = true;
+  big.label = "bubble 1 (r1 " + std::to_string(r1) + ")";
+  small.label = "bubble 2 (r2 " + std::to_string(r2) + ")";
+  scene.primitives.push_back(big);
+  scene.primitives.push_back(small);
+}
+
 void check_inside_domain(const Primitive& s, const Parameters& p) {
   const int dim = static_cast<int>(p.dim);
   const double tolerance = 1e-12 * (p.upper[0] - p.lower[0]);
@@ -158,9 +193,10 @@ Scene make_scene(const Parameters& p) {
     scene.primitives.push_back(box);
   }
   std::vector<Primitive> spheres;
-  if (o.preset == ScenePreset::four_bubbles) {
+  if (o.preset == ScenePreset::four_bubbles || o.preset == ScenePreset::double_bubble) {
     Scene bubbles;
-    add_four_bubbles(p, bubbles);
+    if (o.preset == ScenePreset::four_bubbles) add_four_bubbles(p, bubbles);
+    if (o.preset == ScenePreset::double_bubble) add_double_bubble(p, bubbles);
     spheres = bubbles.primitives;
   }
   std::vector<Primitive> listed_spheres;  // of -scene_spheres, which -scene_sphere_cuts cut
@@ -199,8 +235,8 @@ Scene make_scene(const Parameters& p) {
   for (const Primitive& s : scene.primitives) check_inside_domain(s, p);
 
   // Spheres may touch other primitives but not each other: two bubbles in one place is not
-  // a scene. Checked through the same buckets the level set uses, on whole spheres (a cut
-  // does not make room for another sphere).
+  // a scene. Checked through the same buckets the level set uses, on whole spheres unless a
+  // cut makes room (the double bubble's: then on what the cuts leave, sphere_index.hpp).
   std::vector<const Primitive*> sphere_list;
   for (const Primitive& s : scene.primitives)
     if (s.kind == Primitive::Kind::sphere) sphere_list.push_back(&s);
@@ -355,15 +391,20 @@ class RegionDistances {
     std::sort(near_.begin(), near_.end());
     near_.erase(std::unique(near_.begin(), near_.end()), near_.end());
     distance_.resize(near_.size());
-    for (size_t m = 0; m < near_.size(); ++m)
-      distance_[m] = boundary_distance(scene_.primitives[near_[m]], x);
+    ambient_distance_.resize(near_.size());
+    for (size_t m = 0; m < near_.size(); ++m) {
+      const Primitive& p = scene_.primitives[near_[m]];
+      distance_[m] = boundary_distance(p, x);
+      ambient_distance_[m] =
+          p.cuts_border_primitives ? p.ambient_signed_distance(x, grid_.dim()) : distance_[m];
+    }
     for (size_t m = 0; m < near_.size(); ++m) {
       double phi = distance_[m];
       for (size_t l = m + 1; l < near_.size(); ++l) phi = std::max(phi, -distance_[l]);
       if (std::fabs(phi) < reach) out.emplace_back(static_cast<int>(near_[m]) + 1, phi);
     }
     double phi0 = -std::numeric_limits<double>::infinity();
-    for (size_t m = 0; m < near_.size(); ++m) phi0 = std::max(phi0, -distance_[m]);
+    for (size_t m = 0; m < near_.size(); ++m) phi0 = std::max(phi0, -ambient_distance_[m]);
     if (near_.empty()) phi0 = -reach;
     if (std::fabs(phi0) < reach) out.emplace_back(0, phi0);
   }
@@ -403,6 +444,7 @@ class RegionDistances {
   SphereIndex index_;
   mutable std::vector<size_t> near_;
   mutable std::vector<double> distance_;
+  mutable std::vector<double> ambient_distance_;  // as region 0 sees each primitive
 };
 
 }  // namespace

@@ -56,6 +56,31 @@ class SphereIndex {
     return found;
   }
 
+  // Whether two spheres, one of them cut, still share a point: sampled on a lattice of
+  // spacing min(r_a, r_b) / 32 over their bounding boxes' overlap (a thinner overlap is
+  // below any grid that resolves them).
+  bool cut_spheres_meet(const Primitive& a, const Primitive& b) const {
+    const double spacing = std::min(a.outer_radius(), b.outer_radius()) / 32.0;
+    std::array<double, 3> lower = {0, 0, 0}, upper = {0, 0, 0};
+    std::array<long, 3> count = {1, 1, 1};
+    for (int d = 0; d < dim_; ++d) {
+      lower[d] = std::max(a.centre[d] - a.outer_radius(), b.centre[d] - b.outer_radius());
+      upper[d] = std::min(a.centre[d] + a.outer_radius(), b.centre[d] + b.outer_radius());
+      if (upper[d] <= lower[d]) return false;
+      count[d] = static_cast<long>(std::ceil((upper[d] - lower[d]) / spacing));
+    }
+    std::array<double, 3> x = {0, 0, 0};
+    for (long k = 0; k < count[2]; ++k)
+      for (long j = 0; j < count[1]; ++j)
+        for (long i = 0; i < count[0]; ++i) {
+          const long index[3] = {i, j, k};
+          for (int d = 0; d < dim_; ++d)
+            x[d] = lower[d] + (index[d] + 0.5) * (upper[d] - lower[d]) / count[d];
+          if (a.signed_distance(x, dim_) < 0 && b.signed_distance(x, dim_) < 0) return true;
+        }
+    return false;
+  }
+
   // The first pair (i < j) of spheres that overlap, or {-1, -1}. Overlapping centres are
   // closer than two largest radii, so they sit in neighbouring buckets.
   std::pair<int, int> first_overlap() const {
@@ -69,7 +94,8 @@ class SphereIndex {
         for (int d = 0; d < dim_; ++d)
           dist2 += (a.centre[d] - b.centre[d]) * (a.centre[d] - b.centre[d]);
         const double reach = a.outer_radius() + b.outer_radius();
-        if (dist2 < reach * reach) partner = t;
+        if (dist2 < reach * reach && ((a.cuts.empty() && b.cuts.empty()) || cut_spheres_meet(a, b)))
+          partner = t;
       });
       if (partner >= 0) return {static_cast<int>(s), partner};
     }

@@ -207,6 +207,12 @@ TEST(Scene, ScenesThatCannotBeBuilt) {
   EXPECT_NE(input_error("-scene primitives -scene_liquid_below 1.5").find("-scene_liquid_below"),
             std::string::npos);
   EXPECT_EQ(input_error("-scene primitives -scene_spheres 0.3,0.5,0.1,0.7,0.5,0.1"), "");
+  // A cut makes room only where it removes what the spheres share: this one (a thin slot
+  // through both, across their overlap) leaves most of it.
+  EXPECT_NE(input_error("-scene primitives -scene_spheres 0.4,0.5,0.1,0.5,0.5,0.1 "
+                        "-scene_sphere_cuts 0.3,0.49,0.6,0.51")
+                .find("overlap"),
+            std::string::npos);
 }
 
 TEST(Scene, SlottedDiskIsTheDiskMinusTheBox) {
@@ -286,6 +292,55 @@ TEST(Scene, SphereCutsThatCannotBeBuilt) {
   EXPECT_EQ(input_error("-dim 3 -grid_cells 16 -scene primitives -scene_spheres 0.5,0.5,0.5,0.2 "
                         "-scene_sphere_cuts 0.45,0.3,0.45,0.55,0.6,0.55"),
             "");
+}
+
+// -scene double_bubble: the bigger disk (r1 = 0.2, given second) left of the plane x = w
+// through the circles' intersection, the smaller right of it, at the standard double bubble's
+// centre distance d^2 = r1^2 + r2^2 - r1 r2; phi is each region's exact distance; the ambient
+// seeds no particle on the wall (its cut faces border the other bubble, not the ambient).
+TEST(Scene, DoubleBubbleIsTwoCutDisksJoinedByAFlatWall) {
+  const int n = 128;
+  const SceneFields f =
+      build("-grid_cells 128 -scene double_bubble -scene_double_bubble 0.1,0.2", PETSC_COMM_WORLD);
+  ASSERT_EQ(f.regions, 3u);
+  const double h = 1.0 / n, r1 = 0.2, r2 = 0.1, d = std::sqrt(r1 * r1 + r2 * r2 - r1 * r2);
+  const double c1 = 0.5 - 0.5 * d, c2 = 0.5 + 0.5 * d, w = c1 + (d * d + r1 * r1 - r2 * r2) / (2 * d);
+  double worst = 0.0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double x = (i + 0.5) * h, y = (j + 0.5) * h;
+      const double d1 = std::hypot(x - c1, y - 0.5) - r1, d2 = std::hypot(x - c2, y - 0.5) - r2;
+      int region = 0;
+      if (d1 < 0 && x < w) region = 1;
+      if (d2 < 0 && x > w) region = 2;
+      ASSERT_EQ(f.chi[j * n + i], region) << "cell " << i << "," << j;
+      if (region == 1) worst = std::max(worst, std::fabs(f.phi[j * n + i] - std::max(d1, x - w)));
+      if (region == 2) worst = std::max(worst, std::fabs(f.phi[j * n + i] - std::max(d2, w - x)));
+    }
+  EXPECT_LT(worst, 1e-14);
+
+  const Parameters p = testing::parameters_from(
+      "-grid_cells 128 -scene double_bubble -output_every 0 -output_dir " +
+      testing::scratch_directory("double_bubble_scene"));
+  Simulation simulation(PETSC_COMM_WORLD, p);
+  simulation.initialize();
+  const double rim = std::sqrt(r1 * r1 - (w - c1) * (w - c1));  // junctions at y = 0.5 +- rim
+  long on_wall[3] = {0, 0, 0};
+  const Particles& particles = simulation.particles();
+  for (size_t k = 0; k < particles.owned; ++k)
+    if (std::fabs(particles.position[0][k] - w) < 0.5 * h &&
+        std::fabs(particles.position[1][k] - 0.5) < rim - 3 * h)
+      ++on_wall[particles.region[k]];
+  MPI_Allreduce(MPI_IN_PLACE, on_wall, 3, MPI_LONG, MPI_SUM, PETSC_COMM_WORLD);
+  EXPECT_EQ(on_wall[0], 0);
+  const double wall_cells = 2 * (rim - 3 * h) / h;  // n_seed 8 a cell along them, both sides
+  EXPECT_GT(on_wall[1], 0.9 * 8 * wall_cells);
+  EXPECT_GT(on_wall[2], 0.9 * 8 * wall_cells);
+
+  EXPECT_NE(input_error("-scene double_bubble -scene_double_bubble 0.2").find("two radii"),
+            std::string::npos);
+  EXPECT_NE(input_error("-scene_double_bubble 0.2,0.1").find("-scene double_bubble only"),
+            std::string::npos);
 }
 
 TEST(Scene, RegionSmallerThanACellIsRejected) {

@@ -14,7 +14,8 @@ enum class Phase { liquid = 0, gas = 1 };
 const char* phase_name(Phase phase);
 
 // Scenes built into the program; `primitives` takes the spheres, boxes and tank from options.
-enum class ScenePreset { four_bubbles, primitives, random_pack };
+// double_bubble: two gas bubbles at rest joined by a flat wall (scene.cpp, add_double_bubble).
+enum class ScenePreset { four_bubbles, primitives, random_pack, double_bubble };
 
 // Tangential velocity condition of one wall for the viscous stresses: no-slip (u = 0 on the
 // wall) or free-slip (zero shear stress). The normal velocity is zero on every wall either way.
@@ -45,6 +46,7 @@ struct SceneParameters {
   double radius_max = 0.04;               // random_pack: largest radius, m
   double gap = 2.0;                       // random_pack: least gap between bubbles, cells
   double approach_speed = 0.5;            // four_bubbles: initial speed toward the centre, m/s
+  std::vector<double> double_bubble = {0.2, 0.1};  // double_bubble: outer radii r1,r2, m
 };
 
 // MLSLS interface tracking (paper 4.2), lengths in cells of size h.

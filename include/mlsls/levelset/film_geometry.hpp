@@ -62,4 +62,28 @@ CircleFit fit_circle(const std::vector<std::array<double, 2>>& points);
 CircleFit fit_film_circle(const InterfaceSnapshot& snapshot, int a, int b,
                           const std::vector<Junction>& junctions);
 
+// Junction angles averaged over samples of a resting state (its angles jitter by about 1.5
+// degrees with the spurious currents): a junction is matched to one of an earlier sample with
+// the same regions within 4 h.
+class JunctionAverage {
+ public:
+  struct Entry {
+    std::array<double, 2> point;  // where it was first seen
+    std::array<int, 3> regions;
+    std::array<double, 3> angle_sum = {0.0, 0.0, 0.0};
+    int samples = 0;
+    double mean_angle(int k) const { return angle_sum[k] / samples; }
+  };
+  void add(const std::vector<Junction>& found, double h);
+  const std::vector<Entry>& entries() const { return entries_; }
+  int samples() const { return samples_; }
+  size_t fewest_junctions() const { return samples_ ? fewest_ : 0; }  // in one sample
+  double worst_error() const;  // largest |mean angle / 120 - 1|
+
+ private:
+  std::vector<Entry> entries_;
+  int samples_ = 0;
+  size_t fewest_ = static_cast<size_t>(-1);
+};
+
 }  // namespace mlsls

@@ -38,6 +38,9 @@ struct Primitive {
   std::array<double, 3> centre = {0, 0, 0};    // sphere
   double radius = 0.0;                         // sphere
   std::vector<CutBox> cuts;                    // sphere: boxes removed from it
+  // sphere: what the cuts remove lies in other primitives, so the cut faces border them and
+  // not the ambient (the double bubble's wall); the ambient sees the uncut sphere.
+  bool cuts_border_primitives = false;
   int mode = 0;                                // sphere: shape mode n of -scene_sphere_mode
   double mode_amplitude = 0.0;                 // sphere: its relative amplitude epsilon
   std::array<double, 3> lower = {0, 0, 0};     // box
@@ -83,6 +86,15 @@ struct Primitive {
         return box_signed_distance(lower, upper, x, dim);
     }
     return 0.0;
+  }
+
+  // Signed distance as the ambient region 0 sees the primitive's boundary: without the cuts
+  // where they border other primitives (a cut face there is no boundary of the ambient).
+  double ambient_signed_distance(const std::array<double, 3>& x, int dim) const {
+    if (!cuts_border_primitives) return signed_distance(x, dim);
+    Primitive whole = *this;
+    whole.cuts.clear();
+    return whole.signed_distance(x, dim);
   }
 
  private:

@@ -1,0 +1,99 @@
+// Plateau junctions and the double bubble, run to rest and measured (foam_equilibria.hpp).
+#include "mlsls/app/foam_equilibria.hpp"
+
+#include <petscsys.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "mlsls/app/simulation.hpp"
+
+namespace mlsls {
+
+namespace {
+
+bool before_end(const Simulation& s, double end) { return s.time() < end * (1 - 1e-12); }
+
+// Every bubble's |volume / target - 1| at the end (run() at the end time writes the final
+// output, which refreshes the region table).
+double worst_volume_drift(Simulation& simulation) {
+  simulation.run();
+  double worst = 0.0;
+  for (size_t r = 1; r < simulation.regions().size(); ++r)
+    worst = std::max(worst, std::fabs(simulation.regions()[r].volume /
+                                          simulation.regions()[r].target_volume -
+                                      1.0));
+  return worst;
+}
+
+}  // namespace
+
+SettledFoam settle_four_bubbles(const CaseParameters& make, const FoamTimes& times) {
+  const double start = MPI_Wtime();
+  SettledFoam result;
+  std::string checkpoint;
+  {
+    char extra[64];
+    std::snprintf(extra, sizeof extra, "-end_time %.17g", times.collide);
+    const Parameters p = make(extra);
+    Simulation collision(PETSC_COMM_WORLD, p);
+    collision.initialize();
+    collision.run();
+    char name[64];
+    std::snprintf(name, sizeof name, "/checkpoint_%06lld.h5",
+                  static_cast<long long>(collision.step_index()));
+    checkpoint = p.output_dir + name;
+  }
+  char extra[128];
+  std::snprintf(extra, sizeof extra, "-gas_viscosity %.17g -end_time %.17g -restart ",
+                times.settling_viscosity, times.end);
+  const Parameters p = make(extra + checkpoint);
+  Simulation settling(PETSC_COMM_WORLD, p);
+  settling.initialize();
+  result.h = settling.grid().h();
+  while (before_end(settling, p.end_time)) {
+    settling.step();
+    if (settling.time() < times.average || settling.step_index() % times.sample_every != 0)
+      continue;
+    const InterfaceSnapshot snapshot =
+        gather_interfaces(settling.grid(), settling.chi(), settling.particles());
+    result.junctions.add(plateau_junctions(snapshot), snapshot.h);
+  }
+  result.worst_volume_drift = worst_volume_drift(settling);
+  result.steps = settling.step_index();
+  result.seconds = MPI_Wtime() - start;
+  return result;
+}
+
+SettledFoam settle_double_bubble(const CaseParameters& make, const FoamTimes& times) {
+  const double start = MPI_Wtime();
+  SettledFoam result;
+  char extra[64];
+  std::snprintf(extra, sizeof extra, "-end_time %.17g", times.end);
+  const Parameters p = make(extra);
+  Simulation simulation(PETSC_COMM_WORLD, p);
+  simulation.initialize();
+  result.h = simulation.grid().h();
+  while (before_end(simulation, p.end_time)) {
+    simulation.step();
+    if (simulation.time() < times.average || simulation.step_index() % times.sample_every != 0)
+      continue;
+    const InterfaceSnapshot snapshot =
+        gather_interfaces(simulation.grid(), simulation.chi(), simulation.particles());
+    const std::vector<Junction> rim = plateau_junctions(snapshot);
+    result.junctions.add(rim, snapshot.h);
+    const double k1 = fit_film_circle(snapshot, 0, 1, rim).curvature;
+    const double k2 = fit_film_circle(snapshot, 0, 2, rim).curvature;
+    result.kappa[0] += std::min(k1, k2);  // the bigger bubble's arc is the flatter one
+    result.kappa[1] += std::max(k1, k2);
+    result.kappa[2] += fit_film_circle(snapshot, 1, 2, rim).curvature;
+  }
+  for (double& k : result.kappa) k /= std::max(1, result.junctions.samples());
+  result.worst_volume_drift = worst_volume_drift(simulation);
+  result.steps = simulation.step_index();
+  result.seconds = MPI_Wtime() - start;
+  return result;
+}
+
+}  // namespace mlsls

@@ -1,0 +1,136 @@
+// `mlsls-bench foam` (foam_bench.hpp).
+#include "foam_bench.hpp"
+
+#include <petscsys.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "bench_options.hpp"
+#include "mlsls/app/foam_equilibria.hpp"
+#include "mlsls/core/error.hpp"
+#include "mlsls/core/parameters.hpp"
+
+namespace mlsls::bench {
+namespace {
+
+std::string number(double value) {
+  if (!std::isfinite(value)) return "null";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6e", value);
+  return text;
+}
+
+struct Result {
+  std::string which;
+  long n = 0, steps = 0;
+  double angle_error = 0, wall_error = NAN, volume_drift = 0, seconds = 0;
+  std::array<double, 3> kappa = {NAN, NAN, NAN};
+};
+
+Result run_case(const std::string& which, long n, const FoamBenchOptions& options, int ranks,
+                std::FILE* out) {
+  std::ostringstream base;
+  if (which == "plateau")
+    base << "-options_file " << options.inputs << "/four_bubbles_2d.opts -flow";
+  else
+    base << "-options_file " << options.inputs << "/validation/double_bubble_2d.opts"
+         << " -scene_double_bubble " << (which == "double_unequal" ? "0.2,0.1" : "0.15,0.15");
+  base << " -grid_cells " << n << " -output_every 0 -output_dir " << options.output_dir << "/"
+       << which << "_" << n << " ";
+  const CaseParameters make = [&](const std::string& extra) {
+    ScopedOptions scope(base.str() + extra);
+    Parameters p;
+    read_parameters(PETSC_COMM_WORLD, p);
+    require_no_unused_options();
+    return p;
+  };
+  StdoutToStderr quiet;
+  const SettledFoam foam =
+      which == "plateau" ? settle_four_bubbles(make, FoamTimes{}) : settle_double_bubble(make, FoamTimes{});
+  Result r;
+  r.which = which;
+  r.n = n;
+  r.steps = foam.steps;
+  r.seconds = foam.seconds;
+  r.angle_error = foam.junctions.worst_error();
+  r.volume_drift = foam.worst_volume_drift;
+  if (which != "plateau") {
+    r.kappa = foam.kappa;
+    r.wall_error = which == "double_unequal" ? (r.kappa[1] - r.kappa[0]) / r.kappa[2] - 1.0
+                                             : r.kappa[2] / r.kappa[0];
+  }
+  std::ostringstream line;
+  line << "{\"case\":\"foam_" << which << "\",\"h\":" << number(foam.h) << ",\"cells\":" << n
+       << ",\"ranks\":" << ranks << ",\"steps\":" << r.steps
+       << ",\"junctions\":" << foam.junctions.entries().size()
+       << ",\"samples\":" << foam.junctions.samples()
+       << ",\"worst_angle_error\":" << number(r.angle_error) << ",\"angles\":[";
+  bool first = true;
+  for (const JunctionAverage::Entry& e : foam.junctions.entries())
+    for (int k = 0; k < 3; ++k) {
+      line << (first ? "" : ",") << number(e.mean_angle(k));
+      first = false;
+    }
+  line << "],\"kappa\":[" << number(r.kappa[0]) << "," << number(r.kappa[1]) << ","
+       << number(r.kappa[2]) << "],\"wall_error\":" << number(r.wall_error)
+       << ",\"volume_drift\":" << number(r.volume_drift)
+       << ",\"s_per_step\":" << number(r.seconds / std::max<long>(1, r.steps))
+       << ",\"wall_s\":" << number(r.seconds) << "}\n";
+  emit(out, line.str());
+  return r;
+}
+
+}  // namespace
+
+bool parse_foam_bench_args(int argc, const char* const* argv, FoamBenchOptions& options,
+                           std::string& error) {
+  return parse_key_values(argc, argv, error, [&](const std::string& key, const std::string& value,
+                                                 bool& ok) {
+    if (key == "cases") {
+      ok = parse_list(value, options.cases);
+      for (const std::string& c : options.cases)
+        ok &= c == "plateau" || c == "double_unequal" || c == "double_equal";
+    } else if (key == "resolutions") {
+      ok = parse_list(value, options.resolutions);
+      for (long n : options.resolutions) ok &= n >= 16;
+    } else {
+      return parse_shared_key(key, value, options.inputs, options.output_dir, options.table, ok);
+    }
+    return true;
+  });
+}
+
+int run_foam_bench(const FoamBenchOptions& options, std::FILE* out) {
+  int ranks = 1;
+  MPI_Comm_size(PETSC_COMM_WORLD, &ranks);
+  int status = 0;
+  std::vector<Result> results;
+  for (const std::string& which : options.cases)
+    for (long n : options.resolutions) {
+      try {
+        results.push_back(run_case(which, n, options, ranks, out));
+      } catch (const std::runtime_error& e) {
+        if (dynamic_cast<const PetscFailure*>(&e)) throw;
+        emit(out, "{\"case\":\"foam_" + which + "\",\"cells\":" + std::to_string(n) +
+                      ",\"error\":\"" + e.what() + "\"}\n");
+        status = 1;
+      }
+    }
+  if (options.table) {
+    char text[256];
+    std::snprintf(text, sizeof text, "# %-15s %5s %6s %10s %10s %8s | %9s %8s\n", "case", "cells",
+                  "steps", "angle_err", "wall_err", "dV/V", "s/step", "wall_s");
+    emit(out, text);
+    for (const Result& r : results) {
+      std::snprintf(text, sizeof text, "# %-15s %5ld %6ld %9.2f%% %9.2f%% %7.3f%% | %9.3e %8.1f\n",
+                    r.which.c_str(), r.n, r.steps, 100 * r.angle_error, 100 * r.wall_error,
+                    100 * r.volume_drift, r.seconds / std::max<long>(1, r.steps), r.seconds);
+      emit(out, text);
+    }
+  }
+  return status;
+}
+
+}  // namespace mlsls::bench
