@@ -13,7 +13,17 @@ namespace mlsls {
 
 namespace {
 
-bool before_end(const Simulation& s, double end) { return s.time() < end * (1 - 1e-12); }
+// Steps to the end time, handing `sample` the interfaces every sample_every steps from
+// t_average on.
+template <class Sample>
+void step_and_sample(Simulation& simulation, double end, const FoamTimes& times, Sample sample) {
+  while (simulation.time() < end * (1 - 1e-12)) {
+    simulation.step();
+    if (simulation.time() < times.average || simulation.step_index() % times.sample_every != 0)
+      continue;
+    sample(gather_interfaces(simulation.grid(), simulation.chi(), simulation.particles()));
+  }
+}
 
 // Every bubble's |volume / target - 1| at the end (run() at the end time writes the final
 // output, which refreshes the region table).
@@ -52,14 +62,9 @@ SettledFoam settle_four_bubbles(const CaseParameters& make, const FoamTimes& tim
   Simulation settling(PETSC_COMM_WORLD, p);
   settling.initialize();
   result.h = settling.grid().h();
-  while (before_end(settling, p.end_time)) {
-    settling.step();
-    if (settling.time() < times.average || settling.step_index() % times.sample_every != 0)
-      continue;
-    const InterfaceSnapshot snapshot =
-        gather_interfaces(settling.grid(), settling.chi(), settling.particles());
+  step_and_sample(settling, p.end_time, times, [&](const InterfaceSnapshot& snapshot) {
     result.junctions.add(plateau_junctions(snapshot), snapshot.h);
-  }
+  });
   result.worst_volume_drift = worst_volume_drift(settling);
   result.steps = settling.step_index();
   result.seconds = MPI_Wtime() - start;
@@ -75,12 +80,7 @@ SettledFoam settle_double_bubble(const CaseParameters& make, const FoamTimes& ti
   Simulation simulation(PETSC_COMM_WORLD, p);
   simulation.initialize();
   result.h = simulation.grid().h();
-  while (before_end(simulation, p.end_time)) {
-    simulation.step();
-    if (simulation.time() < times.average || simulation.step_index() % times.sample_every != 0)
-      continue;
-    const InterfaceSnapshot snapshot =
-        gather_interfaces(simulation.grid(), simulation.chi(), simulation.particles());
+  step_and_sample(simulation, p.end_time, times, [&](const InterfaceSnapshot& snapshot) {
     const std::vector<Junction> rim = plateau_junctions(snapshot);
     result.junctions.add(rim, snapshot.h);
     const double k1 = fit_film_circle(snapshot, 0, 1, rim).curvature;
@@ -88,7 +88,7 @@ SettledFoam settle_double_bubble(const CaseParameters& make, const FoamTimes& ti
     result.kappa[0] += std::min(k1, k2);  // the bigger bubble's arc is the flatter one
     result.kappa[1] += std::max(k1, k2);
     result.kappa[2] += fit_film_circle(snapshot, 1, 2, rim).curvature;
-  }
+  });
   for (double& k : result.kappa) k /= std::max(1, result.junctions.samples());
   result.worst_volume_drift = worst_volume_drift(simulation);
   result.steps = simulation.step_index();
