@@ -23,8 +23,9 @@ namespace {
 constexpr double kAngleBar = 0.02;  // VALIDATION.md: every angle within 2% of 120 degrees
 constexpr double kWallBar = 0.02;   // VALIDATION.md: the wall's curvature within 2%
 // The double bubble's rim at 128^2 (small bubble 11.5 cells in radius): 2.35% (unequal) and
-// 2.51% (equal) on 2 ranks, short of the 2% bar; held here at 3% so that it cannot regress
-// unseen, while the bar itself is open (README, flow row).
+// 2.51% (equal), short of the 2% bar, which the rim meets from 256^2 on (unequal: 1.19%,
+// `mlsls-bench foam -resolutions 256`; first order). Held here at 3% so that it cannot
+// regress unseen at the CI resolution.
 constexpr double kRimAngleGuard = 0.03;
 
 // The standard 2D double bubble of outer radii r1 >= r2 centred in [0,1]^2 on an n^2 grid:
