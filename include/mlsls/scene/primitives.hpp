@@ -72,9 +72,7 @@ struct Primitive {
   double signed_distance(const std::array<double, 3>& x, int dim) const {
     switch (kind) {
       case Kind::sphere: {
-        double r2 = 0.0;
-        for (int d = 0; d < dim; ++d) r2 += (x[d] - centre[d]) * (x[d] - centre[d]);
-        double distance = std::sqrt(r2) - radius * (1.0 + mode_amplitude * mode_shape(x, dim));
+        double distance = uncut_sphere_distance(x, dim);
         for (const CutBox& cut : cuts)
           distance = std::max(distance, -box_signed_distance(cut.lower, cut.upper, x, dim));
         return distance;
@@ -91,13 +89,17 @@ struct Primitive {
   // Signed distance as the ambient region 0 sees the primitive's boundary: without the cuts
   // where they border other primitives (a cut face there is no boundary of the ambient).
   double ambient_signed_distance(const std::array<double, 3>& x, int dim) const {
-    if (!cuts_border_primitives) return signed_distance(x, dim);
-    Primitive whole = *this;
-    whole.cuts.clear();
-    return whole.signed_distance(x, dim);
+    return cuts_border_primitives ? uncut_sphere_distance(x, dim) : signed_distance(x, dim);
   }
 
  private:
+  // The sphere's signed distance without its cuts.
+  double uncut_sphere_distance(const std::array<double, 3>& x, int dim) const {
+    double r2 = 0.0;
+    for (int d = 0; d < dim; ++d) r2 += (x[d] - centre[d]) * (x[d] - centre[d]);
+    return std::sqrt(r2) - radius * (1.0 + mode_amplitude * mode_shape(x, dim));
+  }
+
   // cos(n theta) in 2D, P_n(cos theta) in 3D, at x seen from the centre (0 at the centre).
   double mode_shape(const std::array<double, 3>& x, int dim) const {
     if (mode == 0 || mode_amplitude == 0.0) return 0.0;
