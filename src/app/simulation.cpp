@@ -379,9 +379,8 @@ void Simulation::restore_good_state() {
 void Simulation::run() {
   if (!evolves()) {
     PetscPrintf(comm_,
-                "mlsls: no enabled stage evolves this scene (the flow solver is opt-in with -flow "
-                "until its validation lands; -prescribed_velocity moves the geometry); wrote the "
-                "initial state\n");
+                "mlsls: no enabled stage evolves this scene (-flow 0 and no -prescribed_velocity); "
+                "wrote the initial state\n");
     write_checkpoint_now();
     return;
   }

@@ -227,12 +227,16 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
     p.prescribed_velocity = static_cast<PrescribedVelocity>(index);
   }
   {
-    PetscBool flow = p.flow ? PETSC_TRUE : PETSC_FALSE;
+    // On by default: every scene runs its physics. A prescribed velocity replaces the flow
+    // solver, so -prescribed_velocity turns the default off; -flow 0 keeps the geometry still
+    // (the initial state only).
+    PetscBool flow = p.flow ? PETSC_TRUE : PETSC_FALSE, set = PETSC_FALSE;
     PetscCall(PetscOptionsBool("-flow",
                                "Solve the multiphase flow (paper 5.1: MacCormack advection, "
-                               "gravity, surface-tension jumps, variable-density projection)",
-                               nullptr, flow, &flow, nullptr));
-    p.flow = flow == PETSC_TRUE;
+                               "gravity, surface-tension jumps, variable-density projection); "
+                               "default on unless -prescribed_velocity is given",
+                               nullptr, flow, &flow, &set));
+    p.flow = set ? flow == PETSC_TRUE : p.prescribed_velocity == PrescribedVelocity::none;
   }
   {
     static const char* const kLimiterNames[] = {"none", "clamp", "revert"};
@@ -463,7 +467,8 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   require(!(p.flow && p.prescribed_velocity != PrescribedVelocity::none),
           "-flow: the flow solver and -prescribed_velocity exclude each other");
   require(!(p.flow && p.surface_tension > 0 && !p.tracking.enabled),
-          "-flow: surface tension needs the curvature of the tracked particles (-tracking)");
+          "-flow (on by default): surface tension needs the curvature of the tracked particles "
+          "(-tracking 1; or -surface_tension 0, or -flow 0 for a still scene)");
   require(!(p.prescribed_velocity == PrescribedVelocity::single_vortex && p.dim != 2),
           "-prescribed_velocity single_vortex: 2D only (use -dim 2)");
   require(!(p.prescribed_velocity == PrescribedVelocity::enright_deformation && p.dim != 3),

@@ -34,7 +34,7 @@ mlsls_cli_error(overlapping_bubbles "overlap" -scene primitives -scene_spheres 0
 mlsls_cli_error(missing_restart "-restart: cannot open" -restart ${CLI_DIR}/nothere.h5)
 mlsls_cli_error(flow_and_prescribed "-flow: the flow solver and -prescribed_velocity exclude"
                 -flow -prescribed_velocity solid_rotation)
-mlsls_cli_error(flow_without_tracking "-flow: surface tension needs the curvature" -flow
+mlsls_cli_error(flow_without_tracking "-flow \\(on by default\\): surface tension needs the curvature" -flow
                 -tracking 0)
 mlsls_cli_error(sphere_mode_not_whole "-scene_sphere_mode: need n,epsilon with a whole n" -scene primitives
                 -scene_spheres 0.5,0.5,0.1 -scene_sphere_mode 2.5,0.05)

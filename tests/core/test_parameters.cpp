@@ -29,6 +29,18 @@ TEST(Parameters, DefaultsAreTheFourBubbleScene) {
   EXPECT_EQ(p.output_dir, "output/four_bubbles_2d");
   EXPECT_DOUBLE_EQ(cell_size(p, 0), 1.0 / 128);
   EXPECT_DOUBLE_EQ(p.upper[2] - p.lower[2], 1.0 / 128);  // the 2D layer is one cell thick
+  // The default scene runs its physics: the flow solver with a soap film's tension, the
+  // configuration of inputs/four_bubbles_2d.opts that test_foam validates.
+  EXPECT_TRUE(p.flow);
+  EXPECT_DOUBLE_EQ(p.surface_tension, 0.025);
+}
+
+TEST(Parameters, APrescribedVelocityTurnsTheFlowSolverOff) {
+  EXPECT_FALSE(parameters_from("-prescribed_velocity solid_rotation").flow);
+  EXPECT_FALSE(parameters_from("-flow 0").flow);
+  EXPECT_TRUE(parameters_from("-flow").flow);
+  EXPECT_NE(input_error("-flow 1 -prescribed_velocity solid_rotation").find("exclude"),
+            std::string::npos);
 }
 
 TEST(Parameters, ReadsEveryKindOfValue) {

@@ -35,7 +35,7 @@ struct Step {
 Step one_step(const std::string& options, MPI_Comm comm = PETSC_COMM_WORLD) {
   const Parameters p = testing::parameters_from(
       "-grid_cells 64 -scene primitives -scene_spheres 0.5,0.5,0.2 -scene_sphere_phase liquid "
-      "-end_time 1 -max_dt 1e-3 -output_every 0 " +
+      "-end_time 1 -max_dt 1e-3 -output_every 0 -flow 0 " +
           options,
       comm);
   Simulation simulation(comm, p);

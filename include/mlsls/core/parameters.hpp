@@ -77,7 +77,11 @@ struct Parameters {
   std::array<double, 3> gravity = {0, 0, 0};        // m/s^2
   double liquid_density = 1000.0;                   // kg/m^3
   double gas_density = 1.2;                         // kg/m^3
-  double surface_tension = 0.0728;                  // N/m, liquid-gas; a gas-gas film carries 2x
+  // N/m per liquid-gas interface (a gas-gas film carries 2x): a soap film's, as the default
+  // scene's four soap bubbles. With water's 0.0728 those bubbles' colliding films tear at the
+  // outer junctions at 128^2 (t ~ 0.33 s) and the bubbles lose up to 14% of their volume by
+  // t = 1 s; scene files for water (inputs/) set 0.0728 themselves.
+  double surface_tension = 0.025;
   double liquid_viscosity = 0.0;                    // Pa s; 0 with gas_viscosity 0: inviscid
   double gas_viscosity = 0.0;                       // Pa s
   // Walls' tangential condition with viscosity, [2 d + s] the lower (s = 0) or upper wall of
@@ -86,7 +90,7 @@ struct Parameters {
                                    WallSlip::no_slip, WallSlip::no_slip, WallSlip::no_slip};
   bool bubble_csv = false;  // bubble.csv: the gas phase as one body, every step (-flow)
   PrescribedVelocity prescribed_velocity = PrescribedVelocity::none;
-  bool flow = false;  // solve the multiphase flow (5.1); opt-in until its validation lands
+  bool flow = true;  // solve the multiphase flow (5.1); off when a velocity is prescribed
   // MacCormack limiter of the velocity advection, as AdvectionLimiter (advect_velocity.hpp):
   // 0 none, 1 clamp, 2 revert to semi-Lagrangian where the corrected value leaves the
   // stencil's bounds (the default: the only one that keeps an inviscid oscillating drop's
