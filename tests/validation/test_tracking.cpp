@@ -79,7 +79,11 @@ TEST(Tracking, FourTouchingRegionsRotateWithoutVacuumOrOverlap) {
   // bound it (gas on every side: a foam's cell), so it stays in the ambient (topology.cpp):
   // no region is added.
   ASSERT_EQ(r.final_volume.size(), 5u);
-  for (size_t region = 1; region < 5; ++region) EXPECT_LT(relative_change(r, region), 1e-2);
+  for (size_t region = 1; region < 5; ++region) {
+    PetscPrintf(PETSC_COMM_WORLD, "four touching regions: region %zu area change %+.4f%%\n",
+                region, 100.0 * (r.final_volume[region] / r.initial_volume[region] - 1.0));
+    EXPECT_LT(relative_change(r, region), 1e-2);
+  }
   EXPECT_EQ(r.worst_overlap, 0);
   EXPECT_EQ(r.worst_vacuum, 0);  // issue 4's bar, cusps included
 }
