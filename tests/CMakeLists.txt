@@ -39,6 +39,8 @@ mlsls_add_mpi_test(test_mls SOURCES mls/test_mls.cpp RANKS 1)
 mlsls_add_mpi_test(test_redistance SOURCES levelset/test_redistance.cpp)
 mlsls_add_mpi_test(test_surfaces SOURCES levelset/test_surfaces.cpp)
 mlsls_add_mpi_test(test_pressure_projection SOURCES flow/test_pressure_projection.cpp)
+# The singular closed box runs inputs/life_cycle_of_a_bubble_2d.opts from the source tree.
+target_compile_definitions(test_pressure_projection PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 mlsls_add_mpi_test(test_surface_tension SOURCES flow/test_surface_tension.cpp)
 mlsls_add_mpi_test(test_advect_velocity SOURCES flow/test_advect_velocity.cpp)
 mlsls_add_mpi_test(test_viscous_diffusion SOURCES flow/test_viscous_diffusion.cpp)

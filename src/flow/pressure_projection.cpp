@@ -175,7 +175,19 @@ PressureProjection::PressureProjection(const Grid& grid,
   MLSLS_CALL(KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED));
   MLSLS_CALL(KSPSetTolerances(ksp_, parameters_.rtol, PETSC_DEFAULT, PETSC_DEFAULT, 1000));
   MLSLS_CALL(KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE));  // warm start from the last p
+  // BoomerAMG's coarsest level: symmetric Gauss-Seidel/Jacobi sweeps instead of hypre's
+  // Gaussian elimination. In a closed box the pressure matrix is singular (constants), and
+  // elimination on its singular coarsest matrix made the V-cycle indefinite: CG stopped with
+  // DIVERGED_INDEFINITE_PC at step 3 of inputs/life_cycle_of_a_bubble_2d.opts with water's
+  // and air's viscosities (density ratio 830). The option goes in only where the user gave
+  // none, and out again once read, so that it is never reported as unused.
+  const char* coarse_option = levels > 1 ? "-pressure_mg_coarse_pc_hypre_boomeramg_relax_type_coarse"
+                                         : "-pressure_pc_hypre_boomeramg_relax_type_coarse";
+  PetscBool given = PETSC_FALSE;
+  MLSLS_CALL(PetscOptionsHasName(nullptr, nullptr, coarse_option, &given));
+  if (!given) MLSLS_CALL(PetscOptionsSetValue(nullptr, coarse_option, "symmetric-SOR/Jacobi"));
   MLSLS_CALL(KSPSetFromOptions(ksp_));
+  if (!given) MLSLS_CALL(PetscOptionsClearValue(nullptr, coarse_option));
 }
 
 PressureProjection::~PressureProjection() {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "mlsls/app/simulation.hpp"
 #include "mlsls/core/error.hpp"
 #include "mlsls/flow/pressure_projection.hpp"
 #include "mlsls/grid/grid.hpp"
@@ -439,6 +440,24 @@ TEST(PressureProjection, DivergedSolveThrows) {
     ADD_FAILURE() << "no RunError";
   } catch (const RunError& e) {
     EXPECT_NE(std::string(e.what()).find("DIVERGED_ITS"), std::string::npos) << e.what();
+  }
+}
+
+// A closed box makes the pressure matrix singular (constants). On the life cycle scene's
+// bubble under a liquid surface (density ratio 830) with water's and air's viscosities,
+// hypre's Gaussian elimination on that singular coarsest level made the preconditioner
+// indefinite: CG stopped at step 3 with DIVERGED_INDEFINITE_PC. Ten steps must now pass.
+TEST(PressureProjection, SingularClosedBoxAtDensityRatio830Converges) {
+  const Parameters p = testing::parameters_from(
+      "-options_file " MLSLS_SOURCE_DIR
+      "/inputs/life_cycle_of_a_bubble_2d.opts -liquid_viscosity 1e-3 -gas_viscosity 1.8e-5 "
+      "-output_every 0 -output_dir " +
+      testing::scratch_directory("singular_closed_box"));
+  Simulation simulation(PETSC_COMM_WORLD, p);
+  simulation.initialize();
+  for (int step = 1; step <= 10; ++step) {
+    SCOPED_TRACE("step " + std::to_string(step));
+    ASSERT_NO_THROW(simulation.step());
   }
 }
 
