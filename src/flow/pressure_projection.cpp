@@ -179,15 +179,20 @@ PressureProjection::PressureProjection(const Grid& grid,
   // Gaussian elimination. In a closed box the pressure matrix is singular (constants), and
   // elimination on its singular coarsest matrix made the V-cycle indefinite: CG stopped with
   // DIVERGED_INDEFINITE_PC at step 3 of inputs/life_cycle_of_a_bubble_2d.opts with water's
-  // and air's viscosities (density ratio 830). The option goes in only where the user gave
-  // none, and out again once read, so that it is never reported as unused.
-  const char* coarse_option = levels > 1 ? "-pressure_mg_coarse_pc_hypre_boomeramg_relax_type_coarse"
-                                         : "-pressure_pc_hypre_boomeramg_relax_type_coarse";
-  PetscBool given = PETSC_FALSE;
-  MLSLS_CALL(PetscOptionsHasName(nullptr, nullptr, coarse_option, &given));
-  if (!given) MLSLS_CALL(PetscOptionsSetValue(nullptr, coarse_option, "symmetric-SOR/Jacobi"));
+  // and air's viscosities (density ratio 830). For BoomerAMG alone and as PCMG's coarse
+  // solver, each option goes in only where the user gave none, and out again once read, so
+  // that it is never reported as unused.
+  const char* const coarse_options[] = {"-pressure_pc_hypre_boomeramg_relax_type_coarse",
+                                        "-pressure_mg_coarse_pc_hypre_boomeramg_relax_type_coarse"};
+  PetscBool given[2] = {PETSC_FALSE, PETSC_FALSE};
+  for (int o = 0; o < 2; ++o) {
+    MLSLS_CALL(PetscOptionsHasName(nullptr, nullptr, coarse_options[o], &given[o]));
+    if (!given[o])
+      MLSLS_CALL(PetscOptionsSetValue(nullptr, coarse_options[o], "symmetric-SOR/Jacobi"));
+  }
   MLSLS_CALL(KSPSetFromOptions(ksp_));
-  if (!given) MLSLS_CALL(PetscOptionsClearValue(nullptr, coarse_option));
+  for (int o = 0; o < 2; ++o)
+    if (!given[o]) MLSLS_CALL(PetscOptionsClearValue(nullptr, coarse_options[o]));
 }
 
 PressureProjection::~PressureProjection() {
