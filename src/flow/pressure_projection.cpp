@@ -191,6 +191,21 @@ PressureProjection::PressureProjection(const Grid& grid,
       MLSLS_CALL(PetscOptionsSetValue(nullptr, coarse_options[o], "symmetric-SOR/Jacobi"));
   }
   MLSLS_CALL(KSPSetFromOptions(ksp_));
+  // PCMG reads its levels' options (-pressure_mg_levels_*, -pressure_mg_coarse_*) only at its
+  // first set-up, after the check for unused options: read them now, so that they count.
+  PC top = nullptr;
+  PetscBool multigrid = PETSC_FALSE;
+  MLSLS_CALL(KSPGetPC(ksp_, &top));
+  MLSLS_CALL(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(top), PCMG, &multigrid));
+  if (multigrid) {
+    PetscInt count = 0;
+    MLSLS_CALL(PCMGGetLevels(top, &count));
+    for (PetscInt level = 0; level < count; ++level) {
+      KSP smoother = nullptr;
+      MLSLS_CALL(PCMGGetSmoother(top, level, &smoother));
+      MLSLS_CALL(KSPSetFromOptions(smoother));
+    }
+  }
   for (int o = 0; o < 2; ++o)
     if (!given[o]) MLSLS_CALL(PetscOptionsClearValue(nullptr, coarse_options[o]));
 }
