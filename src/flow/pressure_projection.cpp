@@ -50,6 +50,41 @@ PetscInt multigrid_levels(DM dm) {
   return levels;
 }
 
+// KSPSetFromOptions for the pressure KSP, with two things PETSc's defaults get wrong here.
+// - BoomerAMG's coarsest level relaxes (symmetric Gauss-Seidel/Jacobi) instead of hypre's
+//   Gaussian elimination. In a closed box the pressure matrix is singular (constants), and
+//   elimination on its singular coarsest matrix made the V-cycle indefinite: CG stopped with
+//   DIVERGED_INDEFINITE_PC at step 3 of inputs/life_cycle_of_a_bubble_2d.opts with water's
+//   and air's viscosities (density ratio 830). PCHYPRE sets this only through options: for
+//   BoomerAMG alone and as PCMG's coarse solver, each goes in where the user gave none and
+//   out again once read, so that it is never reported as unused.
+// - PCMG reads its levels' options (-pressure_mg_levels_*, -pressure_mg_coarse_*) only at its
+//   first set-up, after the check for unused options: they are read here, so that they count.
+void set_from_options(KSP ksp) {
+  const char* const coarse_options[] = {"-pressure_pc_hypre_boomeramg_relax_type_coarse",
+                                        "-pressure_mg_coarse_pc_hypre_boomeramg_relax_type_coarse"};
+  PetscBool given[2] = {PETSC_FALSE, PETSC_FALSE};
+  for (int o = 0; o < 2; ++o) {
+    MLSLS_CALL(PetscOptionsHasName(nullptr, nullptr, coarse_options[o], &given[o]));
+    if (!given[o])
+      MLSLS_CALL(PetscOptionsSetValue(nullptr, coarse_options[o], "symmetric-SOR/Jacobi"));
+  }
+  MLSLS_CALL(KSPSetFromOptions(ksp));
+  PC pc = nullptr;
+  PetscBool multigrid = PETSC_FALSE;
+  MLSLS_CALL(KSPGetPC(ksp, &pc));
+  MLSLS_CALL(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCMG, &multigrid));
+  PetscInt levels = 0;
+  if (multigrid) MLSLS_CALL(PCMGGetLevels(pc, &levels));
+  for (PetscInt level = 0; level < levels; ++level) {  // level 0 is the coarse solve
+    KSP smoother = nullptr;
+    MLSLS_CALL(PCMGGetSmoother(pc, level, &smoother));
+    MLSLS_CALL(KSPSetFromOptions(smoother));
+  }
+  for (int o = 0; o < 2; ++o)
+    if (!given[o]) MLSLS_CALL(PetscOptionsClearValue(nullptr, coarse_options[o]));
+}
+
 }  // namespace
 
 void compute_face_density(const Grid& grid, Vec phi, Vec chi,
@@ -175,39 +210,7 @@ PressureProjection::PressureProjection(const Grid& grid,
   MLSLS_CALL(KSPSetNormType(ksp_, KSP_NORM_UNPRECONDITIONED));
   MLSLS_CALL(KSPSetTolerances(ksp_, parameters_.rtol, PETSC_DEFAULT, PETSC_DEFAULT, 1000));
   MLSLS_CALL(KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE));  // warm start from the last p
-  // BoomerAMG's coarsest level: symmetric Gauss-Seidel/Jacobi sweeps instead of hypre's
-  // Gaussian elimination. In a closed box the pressure matrix is singular (constants), and
-  // elimination on its singular coarsest matrix made the V-cycle indefinite: CG stopped with
-  // DIVERGED_INDEFINITE_PC at step 3 of inputs/life_cycle_of_a_bubble_2d.opts with water's
-  // and air's viscosities (density ratio 830). For BoomerAMG alone and as PCMG's coarse
-  // solver, each option goes in only where the user gave none, and out again once read, so
-  // that it is never reported as unused.
-  const char* const coarse_options[] = {"-pressure_pc_hypre_boomeramg_relax_type_coarse",
-                                        "-pressure_mg_coarse_pc_hypre_boomeramg_relax_type_coarse"};
-  PetscBool given[2] = {PETSC_FALSE, PETSC_FALSE};
-  for (int o = 0; o < 2; ++o) {
-    MLSLS_CALL(PetscOptionsHasName(nullptr, nullptr, coarse_options[o], &given[o]));
-    if (!given[o])
-      MLSLS_CALL(PetscOptionsSetValue(nullptr, coarse_options[o], "symmetric-SOR/Jacobi"));
-  }
-  MLSLS_CALL(KSPSetFromOptions(ksp_));
-  // PCMG reads its levels' options (-pressure_mg_levels_*, -pressure_mg_coarse_*) only at its
-  // first set-up, after the check for unused options: read them now, so that they count.
-  PC top = nullptr;
-  PetscBool multigrid = PETSC_FALSE;
-  MLSLS_CALL(KSPGetPC(ksp_, &top));
-  MLSLS_CALL(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(top), PCMG, &multigrid));
-  if (multigrid) {
-    PetscInt count = 0;
-    MLSLS_CALL(PCMGGetLevels(top, &count));
-    for (PetscInt level = 0; level < count; ++level) {
-      KSP smoother = nullptr;
-      MLSLS_CALL(PCMGGetSmoother(top, level, &smoother));
-      MLSLS_CALL(KSPSetFromOptions(smoother));
-    }
-  }
-  for (int o = 0; o < 2; ++o)
-    if (!given[o]) MLSLS_CALL(PetscOptionsClearValue(nullptr, coarse_options[o]));
+  set_from_options(ksp_);
 }
 
 PressureProjection::~PressureProjection() {
