@@ -113,7 +113,7 @@ void Simulation::initialize() {
       seed_particles(*grid_, parameters_.tracking, level_sets_->view(), 0, particles_);
       exchange_->migrate(particles_);
       settle_onto_mls_surfaces(*grid_, parameters_.tracking, static_cast<int>(regions_.size()),
-                               *exchange_, particles_, 2);
+                               *exchange_, particles_, 2, nullptr);
     }
   }
   make_output_directory(comm_, parameters_.output_dir);
@@ -245,10 +245,14 @@ void Simulation::track_interfaces() {
   // (0.06 h at D/h 25.6, 0.37 h at worst) against 0.001 h settled, and the curvature that
   // 0.01 h of noise already spoils by 12% drove spurious flow. One pass costs about as much
   // as the rest of grid_to_particles. Prescribed-velocity runs keep their particles: the
-  // pass rounds corners (Zalesak's disk: area +1.2% per turn instead of -0.08%).
-  if (t.settle_passes > 0)
+  // pass rounds corners (Zalesak's disk: area +1.2% per turn instead of -0.08%). On
+  // liquid-gas interfaces the pass takes off the quadratic fit's own offset, c kappa^3 r^4,
+  // which it would otherwise add every step (tracking.hpp).
+  if (t.settle_passes > 0) {
+    const FitOffsetRemoval offset_removal{level_sets_->view(), &regions_};
     settle_onto_mls_surfaces(*grid_, t, static_cast<int>(regions_.size()), *exchange_, particles_,
-                             static_cast<int>(t.settle_passes));
+                             static_cast<int>(t.settle_passes), &offset_removal);
+  }
   // 4.2.4: touching liquids merge, regions in several pieces split, and pieces too small to
   // resolve or left without particles join their surroundings (topology.hpp).
   const TopologyStats topology =

@@ -150,9 +150,10 @@ StencilVerdict stencil_verdict(const SlotView& view, int region, const double x[
 // Algorithm 1 at x on `region`'s particles in either dimension: the foot x_proj, its normal
 // and the closest particle; false when no fit passes there.
 bool mls_foot(const RegionSurfaces& surfaces, int dim, int region, const double x[3],
-              double foot[3], double normal[3], int* closest) {
+              double foot[3], double normal[3], int* closest, double* curvature = nullptr) {
   auto copy = [&](const auto& sample) {
     if (closest) *closest = sample.closest_particle;
+    if (curvature) *curvature = sample.curvature;
     for (int d = 0; d < dim; ++d) foot[d] = sample.foot[d], normal[d] = sample.normal[d];
     return mls::has_surface_geometry(sample.status);
   };
@@ -207,6 +208,44 @@ void seed_on_mls_surface(const Grid& grid, const TrackingParameters& t, const Sl
     }
     if (inside) seeded.push_back(foot, n, region, id);
   }
+}
+
+// How far the foot of a point lying on a surface of mean curvature kappa (div n, +1/R on a
+// circle with outward normals) falls off that surface along n: the weighted least-squares
+// quadratic cannot follow the surface's quartic term (a circle's kappa^3 u^4 / 8), so its
+// value at the centre, the foot, sits a0 = c kappa^3 r^4 outside a convex surface. c from the
+// Wendland C2 fit over evenly spread neighbours (numerical quadrature): 2D 0.00144; 3D 0.00044
+// for a sphere (kappa = 2 / R; a cylinder's c is 3 times that, so 3D takes the sphere's).
+// Measured at D/h 12.8, r = 2 h: 8.6e-5 h a pass, the predicted 8.7e-5 h. Left in, each settle
+// pass grew a circle by that much: the mode-2 drop's area +2.7e-5 a step with the flow off.
+// The series holds on one smooth sheet that bends little over the kernel: mean principal
+// curvature times r up to 1/2 (a circle of D/h 8 at r = 2 h), between two regions only (see
+// offset_removal_applies). Elsewhere (a junction, the end of a sheet, a fit turned over at a
+// tip) the fit's curvature says nothing of its offset and none is taken off.
+double quadratic_fit_offset(int dim, double kappa, double radius) {
+  if (std::fabs(kappa) * radius > 0.5 * (dim - 1)) return 0.0;
+  const double c = dim == 2 ? 0.00144 : 0.00044;
+  const double r2 = radius * radius;
+  return c * kappa * kappa * kappa * r2 * r2;
+}
+
+// Whether the cell holding x sees exactly two regions' level sets within `reach`, one liquid
+// and one gas: a liquid-gas sheet away from junctions (settle_onto_mls_surfaces in
+// tracking.hpp says why gas-gas films are left out).
+bool offset_removal_applies(const FitOffsetRemoval& removal, const double x[3], double reach) {
+  const SlotView& view = removal.level_sets;
+  int c[3] = {0, 0, 0};
+  for (int d = 0; d < view.dim; ++d)
+    c[d] = static_cast<int>(std::floor((x[d] - view.lower[d]) / view.h));
+  if (!view.contains(c[0], c[1], c[2])) return false;
+  const double* cell = view.cell(c[0], c[1], c[2]);
+  int regions = 0, liquid = 0;
+  for (int s = 0; s < kMaxSlots; ++s) {
+    if (cell[2 * s] == kNoRegion || !(std::fabs(cell[2 * s + 1]) < reach)) continue;
+    ++regions;
+    liquid += has_phase(*removal.regions, std::lround(cell[2 * s]), Phase::liquid);
+  }
+  return regions == 2 && liquid == 1;
 }
 
 }  // namespace
@@ -330,7 +369,8 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
 }
 
 void settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters& t, int region_count,
-                              const ParticleExchange& exchange, Particles& particles, int passes) {
+                              const ParticleExchange& exchange, Particles& particles, int passes,
+                              const FitOffsetRemoval* offset_removal) {
   const double h = grid.h();
   for (int pass = 0; pass < passes; ++pass) {
     exchange.exchange_halo(particles, tracking_halo_width(grid, t));
@@ -342,9 +382,16 @@ void settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters& t, int
       for (size_t k = surfaces.begin(region); k < surfaces.end(region); ++k) {
         const size_t p = surfaces.origin(k);
         if (p >= particles.owned) continue;
-        double foot[3] = {0, 0, 0}, normal[3] = {0, 0, 0};
+        double foot[3] = {0, 0, 0}, normal[3] = {0, 0, 0}, kappa = 0.0;
         const double x[3] = {sorted.position[0][k], sorted.position[1][k], sorted.position[2][k]};
-        const bool ok = mls_foot(surfaces, grid.dim(), region, x, foot, normal, nullptr);
+        const bool ok = mls_foot(surfaces, grid.dim(), region, x, foot, normal, nullptr, &kappa);
+        // Back onto the surface the fit stands for, not the fit's own offset from it.
+        const double offset =
+            offset_removal &&
+                    offset_removal_applies(*offset_removal, foot, (t.mls_radius + 1.0) * h)
+                ? quadratic_fit_offset(grid.dim(), kappa, t.mls_radius * h)
+                : 0.0;
+        for (int d = 0; d < grid.dim(); ++d) foot[d] -= offset * normal[d];
         double d2 = 0.0;
         for (int d = 0; d < grid.dim(); ++d)
           d2 += (foot[d] - sorted.position[d][k]) * (foot[d] - sorted.position[d][k]);

@@ -5,10 +5,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "mlsls/app/simulation.hpp"
 #include "mlsls/core/error.hpp"
 #include "mlsls/flow/prescribed_velocity.hpp"
+#include "mlsls/grid/regions.hpp"
 #include "support/test_support.hpp"
 
 namespace mlsls {
@@ -64,6 +66,52 @@ TEST(Tracking, DiskInSolidRotationKeepsItsArea) {
   EXPECT_GT(r.particles, 500);
   // The extracted surface's length (regions.csv "area") is the circle's, 2 pi r, within 1%.
   EXPECT_NEAR(r.final_area[1], 2 * M_PI * 0.15, 0.01 * 2 * M_PI * 0.15);
+}
+
+// Region 1's area on the grid: cells weighted by H(-s), s the signed distance to the region
+// (phi_G inside it, -phi_G outside), H the smoothed Heaviside of half-width 1.5 h, as the
+// region table's volumes count them.
+double grid_area_of_region_1(const Simulation& simulation) {
+  const Grid& grid = simulation.grid();
+  const std::vector<double> chi = testing::gather_natural(grid.cell_dm(), simulation.chi());
+  const std::vector<double> phi = testing::gather_natural(grid.cell_dm(), simulation.phi());
+  double area = 0.0;
+  for (size_t c = 0; c < chi.size(); ++c) {
+    const double s = std::lround(chi[c]) == 1 ? phi[c] : -phi[c];
+    area += smoothed_heaviside(-s, 1.5 * grid.h()) * grid.h() * grid.h();
+  }
+  return area;
+}
+
+TEST(Tracking, SettlePassesLeaveACircleAtRest) {
+  // A liquid disk of D/h 12.8 in gas held still (a solid rotation of period 1e9 s), one settle
+  // pass a step
+  // as with -flow. The quadratic MLS fit's foot lies c kappa^3 r^4 outside a circle (c 0.00144
+  // in 2D, r = 2 h: 8.7e-5 h here, grid_to_particles.cpp). Left in, each pass grew the radius
+  // by that much (measured 8.6e-5 h); it must stay below a fifth of it per step, from the end
+  // of step 1 (where the level set passes from the scene's to the particles') to step 101.
+  const Parameters p = testing::parameters_from(
+      "-grid_cells 64 -scene primitives -scene_spheres 0.5,0.5,0.1 -scene_sphere_phase liquid "
+      "-scene_ambient_phase gas -prescribed_velocity "
+      "solid_rotation -vortex_period 1e9 -tracking_settle_passes 1 -max_dt 1e-3 -end_time 0.101 "
+      "-output_every 0 -output_dir " +
+      testing::scratch_directory("settle_at_rest"));
+  Simulation simulation(PETSC_COMM_WORLD, p);
+  simulation.initialize();
+  simulation.step();
+  const double first = grid_area_of_region_1(simulation);
+  while (simulation.time() < p.end_time - 1e-12) simulation.step();
+  const double last = grid_area_of_region_1(simulation);
+  const double radius = 0.1, h = 1.0 / 64, kernel = 2.0 * h;
+  const double fit_offset = 0.00144 * std::pow(kernel / radius, 3) * kernel;
+  const double steps = static_cast<double>(simulation.step_index() - 1);
+  // dA = 2 pi R dR
+  const double drift_per_step = (last - first) / (2.0 * M_PI * radius) / steps;
+  PetscPrintf(PETSC_COMM_WORLD,
+              "settled disk at rest, D/h 12.8: radius drift %+.3e h a step over %d steps (fit "
+              "offset %.3e h)\n",
+              drift_per_step / h, static_cast<int>(steps), fit_offset / h);
+  EXPECT_LT(std::fabs(drift_per_step), 0.2 * fit_offset);
 }
 
 TEST(Tracking, FourTouchingRegionsRotateWithoutVacuumOrOverlap) {

@@ -93,9 +93,24 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& trac
 // initial level set, whose zero set wiggles at the cell scale by about h^2 kappa / 8: small
 // in position, but a 2% bias in the MLS curvature of a D/h 25.6 circle. Collective; leaves
 // owned particles only.
+// Given `offset_removal`, each foot on a liquid-gas interface moves back by the quadratic
+// fit's own offset from a surface of its curvature (c kappa^3 r^4 outside a convex one;
+// grid_to_particles.cpp). The settle of every step needs it there: the offset adds up pass
+// after pass (the mode-2 drop at D/h 12.8 grew by 2.7e-5 of its area a pass, and divergence
+// control's source against that growth raised its frequency). Gas-gas films keep the fitted
+// feet: their curvature is low (the offset below 2e-5 h a pass at 128^2), and taking it off
+// there unsettled the foam tests' junctions (the four bubbles lost pieces of 969 cells by
+// t = 3 s; the unequal double bubble's wall went from 0.7% to 2.3% off 1/r2 - 1/r1). So does
+// the initial settle (nullptr), a one-off offset below 1e-4 h (removed there too, the single
+// vortex's area at T moved from -0.91% to -1.94%: a sensitivity of that test, not a gain).
+struct FitOffsetRemoval {
+  SlotView level_sets;         // which regions meet near a particle
+  const RegionTable* regions;  // and their phases
+};
 void settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters& tracking,
                               int region_count, const ParticleExchange& exchange,
-                              Particles& particles, int passes);
+                              Particles& particles, int passes,
+                              const FitOffsetRemoval* offset_removal);
 
 // Halo width that every MLS query of particles_to_grid needs: closest particle within r_N,
 // and its neighbours within 1.25 r_mls.
