@@ -5,12 +5,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <vector>
 
 #include "mlsls/app/simulation.hpp"
 #include "mlsls/core/error.hpp"
 #include "mlsls/flow/prescribed_velocity.hpp"
-#include "mlsls/grid/regions.hpp"
 #include "support/test_support.hpp"
 
 namespace mlsls {
@@ -68,28 +66,13 @@ TEST(Tracking, DiskInSolidRotationKeepsItsArea) {
   EXPECT_NEAR(r.final_area[1], 2 * M_PI * 0.15, 0.01 * 2 * M_PI * 0.15);
 }
 
-// Region 1's area on the grid: cells weighted by H(-s), s the signed distance to the region
-// (phi_G inside it, -phi_G outside), H the smoothed Heaviside of half-width 1.5 h, as the
-// region table's volumes count them.
-double grid_area_of_region_1(const Simulation& simulation) {
-  const Grid& grid = simulation.grid();
-  const std::vector<double> chi = testing::gather_natural(grid.cell_dm(), simulation.chi());
-  const std::vector<double> phi = testing::gather_natural(grid.cell_dm(), simulation.phi());
-  double area = 0.0;
-  for (size_t c = 0; c < chi.size(); ++c) {
-    const double s = std::lround(chi[c]) == 1 ? phi[c] : -phi[c];
-    area += smoothed_heaviside(-s, 1.5 * grid.h()) * grid.h() * grid.h();
-  }
-  return area;
-}
-
 TEST(Tracking, SettlePassesLeaveACircleAtRest) {
   // A liquid disk of D/h 12.8 in gas held still (a solid rotation of period 1e9 s), one settle
-  // pass a step
-  // as with -flow. The quadratic MLS fit's foot lies c kappa^3 r^4 outside a circle (c 0.00144
-  // in 2D, r = 2 h: 8.7e-5 h here, grid_to_particles.cpp). Left in, each pass grew the radius
-  // by that much (measured 8.6e-5 h); it must stay below a fifth of it per step, from the end
-  // of step 1 (where the level set passes from the scene's to the particles') to step 101.
+  // pass a step as with -flow. The quadratic MLS fit's foot lies c kappa^3 r^4 outside a
+  // circle (c 0.00144 in 2D, r = 2 h: 8.7e-5 h here, grid_to_particles.cpp). Left in, each
+  // pass grew the radius by that much (measured 8.6e-5 h); it must stay below a fifth of it
+  // per step, from the end of step 1 (where the level set passes from the scene's to the
+  // particles') to step 101. Areas from the region table, which each output refreshes.
   const Parameters p = testing::parameters_from(
       "-grid_cells 64 -scene primitives -scene_spheres 0.5,0.5,0.1 -scene_sphere_phase liquid "
       "-scene_ambient_phase gas -prescribed_velocity "
@@ -99,9 +82,11 @@ TEST(Tracking, SettlePassesLeaveACircleAtRest) {
   Simulation simulation(PETSC_COMM_WORLD, p);
   simulation.initialize();
   simulation.step();
-  const double first = grid_area_of_region_1(simulation);
+  simulation.write_output();
+  const double first = simulation.regions()[1].volume;
   while (simulation.time() < p.end_time - 1e-12) simulation.step();
-  const double last = grid_area_of_region_1(simulation);
+  simulation.write_output();
+  const double last = simulation.regions()[1].volume;
   const double radius = 0.1, h = 1.0 / 64, kernel = 2.0 * h;
   const double fit_offset = 0.00144 * std::pow(kernel / radius, 3) * kernel;
   const double steps = static_cast<double>(simulation.step_index() - 1);
