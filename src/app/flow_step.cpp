@@ -64,9 +64,10 @@ void Simulation::solve_flow() {
     // that the inviscid mode-2 drop (D/h 12.8, ratio 1000) oscillates 9% slow and its energy
     // grows; at 3 it is 1.8% slow and loses energy slowly (fitted damped cosines of its
     // second moment; 2.5: -4.2%, 3.5: -2.8%). With the particles settled onto their MLS
-    // surfaces every step (track_interfaces) it is -2.3% at D/h 12.8 and -1.5% at 25.6, and
-    // radius 2 is again worse (-3.4%). Fits near rank borders need the neighbours'
-    // particles within the wider of the two radii.
+    // surfaces every step (track_interfaces) it was -2.3% at D/h 12.8 and -1.5% at 25.6 with
+    // one pass, and radius 2 again worse (-3.4%); settled to tolerance, -0.8%, +0.2% and
+    // -0.6% at D/h 6.4, 12.8 and 25.6 (kinetic-energy peaks). Fits near rank borders need
+    // the neighbours' particles within the wider of the two radii.
     TrackingParameters curvature_fit = p.tracking;
     curvature_fit.mls_radius = p.curvature_mls_radius;
     Particles with_halo = particles_;

@@ -113,7 +113,7 @@ void Simulation::initialize() {
       seed_particles(*grid_, parameters_.tracking, level_sets_->view(), 0, particles_);
       exchange_->migrate(particles_);
       settle_onto_mls_surfaces(*grid_, parameters_.tracking, static_cast<int>(regions_.size()),
-                               *exchange_, particles_, 2, nullptr);
+                               *exchange_, particles_, 2, 0.0, nullptr);
     }
   }
   make_output_directory(comm_, parameters_.output_dir);
@@ -243,15 +243,23 @@ void Simulation::track_interfaces() {
   // the roughness below the fits' scale (2 cells) that advection and reseeding leave is seen
   // by no fit, so nothing restores it: in the inviscid mode-2 drop it grew to 0.04 h RMS
   // (0.06 h at D/h 25.6, 0.37 h at worst) against 0.001 h settled, and the curvature that
-  // 0.01 h of noise already spoils by 12% drove spurious flow. One pass costs about as much
-  // as the rest of grid_to_particles. Prescribed-velocity runs keep their particles: the
-  // pass rounds corners (Zalesak's disk: area +1.2% per turn instead of -0.08%). On
-  // liquid-gas interfaces the pass takes off the quadratic fit's own offset, c kappa^3 r^4,
-  // which it would otherwise add every step (tracking.hpp).
+  // 0.01 h of noise already spoils by 12% drove spurious flow. Passes repeat until one moves
+  // the particles by less than -tracking_settle_tolerance (1e-4 h RMS), at most
+  // -tracking_settle_passes (8): what one pass leaves entered the dynamics, the drop's
+  // frequency -2.6%, -1.8%, -1.25%, -0.4% at 1, 1/2, 1/4, 1/8 of the capillary step (D/h
+  // 12.8); settled to tolerance it is +0.16%, +0.21%, +0.34% at 1, 1/2, 1/4 of it, after 4.9,
+  // 3.3, 2.2 passes a step. A pass costs about as much as the rest of grid_to_particles.
+  // Prescribed-velocity runs keep their particles: the pass rounds corners (Zalesak's disk:
+  // area +1.2% per turn instead of -0.08%). On liquid-gas interfaces the pass takes off the
+  // quadratic fit's own offset, c kappa^3 r^4, which it would otherwise add every pass
+  // (tracking.hpp).
   if (t.settle_passes > 0) {
     const FitOffsetRemoval offset_removal{level_sets_->view(), &regions_};
-    settle_onto_mls_surfaces(*grid_, t, static_cast<int>(regions_.size()), *exchange_, particles_,
-                             static_cast<int>(t.settle_passes), &offset_removal);
+    const SettleStats settle = settle_onto_mls_surfaces(
+        *grid_, t, static_cast<int>(regions_.size()), *exchange_, particles_,
+        static_cast<int>(t.settle_passes), t.settle_tolerance, &offset_removal);
+    tracking_stats_.settle_passes = settle.passes;
+    tracking_stats_.settle_rms = settle.rms_step;
   }
   // 4.2.4: touching liquids merge, regions in several pieces split, and pieces too small to
   // resolve or left without particles join their surroundings (topology.hpp).
@@ -269,9 +277,11 @@ void Simulation::track_interfaces() {
     PetscPrintf(
         comm_,
         "  tracking: band %lld  overlap %lld  vacuum %lld  fallback %lld  beyond_edge %lld  "
-        "reseeded %lld  removed %lld  lost %lld  disagreeing %lld  subcell %lld  unbound %lld\n",
+        "reseeded %lld  removed %lld  lost %lld  disagreeing %lld  subcell %lld  unbound %lld  "
+        "settle %d passes (last %.1e h)\n",
         s.band_cells, s.overlap_cells, s.vacuum_cells, s.fallback_fits, s.beyond_edge,
-        s.reseeded_cells, s.removed, s.lost, s.disagreeing, s.subcell, topology.unbound_cells);
+        s.reseeded_cells, s.removed, s.lost, s.disagreeing, s.subcell, topology.unbound_cells,
+        s.settle_passes, s.settle_rms);
   }
 }
 

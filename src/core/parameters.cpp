@@ -101,6 +101,7 @@ const char* const kNumericOptions[] = {"-dim",
                                        "-curvature_min_radius",
                                        "-tracking_remove_radius",
                                        "-tracking_settle_passes",
+                                       "-tracking_settle_tolerance",
                                        "-tracking_min_fragment_radius"};
 
 void check_numeric_values() {
@@ -352,8 +353,12 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
     t.monitor = monitor == PETSC_TRUE;
     PetscCall(PetscOptionsInt("-tracking_settle_passes",
                               "Passes of the particles onto their MLS surfaces each step (default "
-                              "1 with -flow, 0 without)",
+                              "8 with -flow, 0 without; fewer once -tracking_settle_tolerance is met)",
                               nullptr, t.settle_passes, &t.settle_passes, nullptr));
+    PetscCall(PetscOptionsReal("-tracking_settle_tolerance",
+                               "A step's settle stops once a pass moves the particles by less "
+                               "than this RMS (cells; 0: every pass)",
+                               nullptr, t.settle_tolerance, &t.settle_tolerance, nullptr));
     PetscCall(PetscOptionsReal("-tracking_remove_radius",
                                "Particle removal distance r_RM (cells; 0: from n_seed)", nullptr,
                                t.remove_radius, &t.remove_radius, nullptr));
@@ -451,9 +456,12 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
     }
   }
   require(
-      p.tracking.settle_passes >= -1 && p.tracking.settle_passes <= 4,
-      "-tracking_settle_passes: must lie in 0..4, got " + std::to_string(p.tracking.settle_passes));
-  if (p.tracking.settle_passes < 0) p.tracking.settle_passes = p.flow ? 1 : 0;
+      p.tracking.settle_passes >= -1 && p.tracking.settle_passes <= 16,
+      "-tracking_settle_passes: must lie in 0..16, got " + std::to_string(p.tracking.settle_passes));
+  if (p.tracking.settle_passes < 0) p.tracking.settle_passes = p.flow ? 8 : 0;
+  require(p.tracking.settle_tolerance >= 0.0 && p.tracking.settle_tolerance <= 0.1,
+          "-tracking_settle_tolerance: must lie in [0, 0.1] cells, got " +
+              std::to_string(p.tracking.settle_tolerance));
   require(p.tracking.min_fragment_radius >= 0.0 && p.tracking.min_fragment_radius <= 10.0,
           "-tracking_min_fragment_radius: must lie in [0, 10] cells, got " +
               std::to_string(p.tracking.min_fragment_radius));

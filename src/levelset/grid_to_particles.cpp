@@ -218,12 +218,14 @@ void seed_on_mls_surface(const Grid& grid, const TrackingParameters& t, const Sl
 // for a sphere (kappa = 2 / R; a cylinder's c is 3 times that, so 3D takes the sphere's).
 // Measured at D/h 12.8, r = 2 h: 8.6e-5 h a pass, the predicted 8.7e-5 h. Left in, each settle
 // pass grew a circle by that much: the mode-2 drop's area +2.7e-5 a step with the flow off.
-// The series holds on one smooth sheet that bends little over the kernel: mean principal
-// curvature times r up to 1/2 (a circle of D/h 8 at r = 2 h), between two regions only (see
-// offset_removal_applies). Elsewhere (a junction, the end of a sheet, a fit turned over at a
-// tip) the fit's curvature says nothing of its offset and none is taken off.
+// The series holds within 4% (quadrature, 2D and 3D alike) down to the smallest radius of
+// curvature a surface-tension jump resolves, 2.5 h: mean principal curvature times r up to
+// 0.8 at r = 2 h. Without it there, a 3D drop of R = 3.2 h grew by 14% of its volume in 30
+// steps of 8 passes (1.7e-3 h a pass). Only on one sheet between two regions (see
+// offset_removal_applies); elsewhere (a junction, the end of a sheet, a fit turned over at
+// a tip) the fit's curvature says nothing of its offset and none is taken off.
 double quadratic_fit_offset(int dim, double kappa, double radius) {
-  if (std::fabs(kappa) * radius > 0.5 * (dim - 1)) return 0.0;
+  if (std::fabs(kappa) * radius > 0.8 * (dim - 1)) return 0.0;
   const double c = dim == 2 ? 0.00144 : 0.00044;
   const double r2 = radius * radius;
   return c * kappa * kappa * kappa * r2 * r2;
@@ -368,11 +370,13 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
   return stats;
 }
 
-void settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters& t, int region_count,
-                              const ParticleExchange& exchange, Particles& particles, int passes,
-                              const FitOffsetRemoval* offset_removal) {
+SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters& t,
+                                     int region_count, const ParticleExchange& exchange,
+                                     Particles& particles, int max_passes, double tolerance,
+                                     const FitOffsetRemoval* offset_removal) {
   const double h = grid.h();
-  for (int pass = 0; pass < passes; ++pass) {
+  SettleStats stats;
+  while (stats.passes < max_passes) {
     exchange.exchange_halo(particles, tracking_halo_width(grid, t));
     const RegionSurfaces surfaces(grid, t, particles, region_count);
     const Particles& sorted = surfaces.sorted();
@@ -386,30 +390,42 @@ void settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters& t, int
         const double x[3] = {sorted.position[0][k], sorted.position[1][k], sorted.position[2][k]};
         const bool ok = mls_foot(surfaces, grid.dim(), region, x, foot, normal, nullptr, &kappa);
         // Back onto the surface the fit stands for, not the fit's own offset from it.
-        const double offset =
+        const bool on_sheet =
             offset_removal &&
-                    offset_removal_applies(*offset_removal, foot, (t.mls_radius + 1.0) * h)
-                ? quadratic_fit_offset(grid.dim(), kappa, t.mls_radius * h)
-                : 0.0;
+            offset_removal_applies(*offset_removal, foot, (t.mls_radius + 1.0) * h);
+        // After the first pass only liquid-gas sheets go on: elsewhere each pass would add
+        // the fit's offset again (tracking.hpp).
+        if (offset_removal && stats.passes > 0 && !on_sheet) continue;
+        const double offset =
+            on_sheet ? quadratic_fit_offset(grid.dim(), kappa, t.mls_radius * h) : 0.0;
         for (int d = 0; d < grid.dim(); ++d) foot[d] -= offset * normal[d];
         double d2 = 0.0;
         for (int d = 0; d < grid.dim(); ++d)
           d2 += (foot[d] - sorted.position[d][k]) * (foot[d] - sorted.position[d][k]);
         if (!ok || d2 > 0.0625 * h * h) continue;  // more than h/4: keep the seeded point
-        moved[p] = 1;
+        moved[p] = offset_removal && !on_sheet ? 2 : 1;
         for (int d = 0; d < 3; ++d) feet[3 * p + d] = foot[d], normals[3 * p + d] = normal[d];
       }
     // All feet from the same particle positions (Jacobi), then moved together.
     particles.resize(particles.owned);
+    double moved_squared[2] = {0.0, 0.0};  // sum of |foot - x|^2, particles: those going on
     for (size_t p = 0; p < particles.owned; ++p) {
       if (!moved[p]) continue;
       for (int d = 0; d < grid.dim(); ++d) {
+        const double step = feet[3 * p + d] - particles.position[d][p];
+        if (moved[p] == 1) moved_squared[0] += step * step;
         particles.position[d][p] = feet[3 * p + d];
         particles.normal[d][p] = normals[3 * p + d];
       }
+      if (moved[p] == 1) moved_squared[1] += 1.0;
     }
     exchange.migrate(particles);
+    ++stats.passes;
+    MPI_Allreduce(MPI_IN_PLACE, moved_squared, 2, MPI_DOUBLE, MPI_SUM, grid.comm());
+    stats.rms_step = std::sqrt(moved_squared[0] / std::max(moved_squared[1], 1.0)) / h;
+    if (stats.rms_step < tolerance || moved_squared[1] == 0.0) break;
   }
+  return stats;
 }
 
 }  // namespace mlsls

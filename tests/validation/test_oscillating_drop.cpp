@@ -9,10 +9,11 @@
 // Clamped MacCormack (-velocity_limiter clamp) or curvature fits of radius 2
 // (-curvature_mls_radius 2) gain several E_osc here and fail.
 //
-// Printed, not asserted: the period against Lamb's omega^2 = (n^3 - n) gamma /
-// ((rho_in + rho_out) R^3), from the zero crossings of the drop's second moment
-// integral of x^2 - y^2. It is about 2% slow at this D/h, against the 1% bar of
-// VALIDATION.md, which stays open (issue 5).
+// Asserted too: the frequency within 1% of Lamb's omega^2 = (n^3 - n) gamma /
+// ((rho_in + rho_out) R^3) (VALIDATION.md's bar at this D/h; Basilisk -0.42%), the period
+// taken from the zero crossings of the drop's second moment, the integral of x^2 - y^2.
+// It is +0.3% with the step's settle run to its tolerance (at most 8 passes); one pass a
+// step left it -2.2% slow (simulation.cpp, track_interfaces).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -97,7 +98,8 @@ TEST(OscillatingDrop, InviscidModeTwoGainsNoEnergyAtRatio1000_2D) {
               measured_period, period,
               measured_period > 0 ? 100.0 * (period / measured_period - 1.0) : 0.0);
   EXPECT_LT(largest_gain, 0.25 * oscillation);
-  EXPECT_GE(crossings.size(), 5u);  // it oscillates: about six crossings in three periods
+  ASSERT_GE(crossings.size(), 5u);  // it oscillates: about six crossings in three periods
+  EXPECT_LT(std::fabs(period / measured_period - 1.0), 0.01);
 }
 
 }  // namespace

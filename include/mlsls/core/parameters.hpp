@@ -57,9 +57,11 @@ struct TrackingParameters {
   double band = 4.0;           // narrow band r_N (cells)
   double mls_radius = 2.0;     // MLS kernel radius r_mls (cells)
   double remove_radius = 0.0;  // r_RM (cells); 0: h / (2 n_seed) in 2D, h / (2 sqrt(n_seed)) in 3D
-  // Passes of every particle onto its region's MLS surface after each grid-to-particle
-  // correction; -1: 1 with -flow, 0 without (see simulation.cpp, track_interfaces).
+  // Most passes of every particle onto its region's MLS surface after each grid-to-particle
+  // correction; -1: 8 with -flow, 0 without (see simulation.cpp, track_interfaces). They stop
+  // once a pass moves the particles by less than settle_tolerance RMS (cells).
   PetscInt settle_passes = -1;
+  double settle_tolerance = 1e-4;
   // Pieces split off a region (paper 4.2.4) with an equivalent radius below this (cells) join
   // the region around them instead of becoming regions of their own (topology.hpp).
   double min_fragment_radius = 2.5;

@@ -30,6 +30,8 @@ struct TrackingStats {
   long long lost = 0;            // particles that left their region's band and were dropped
   long long disagreeing = 0;     // particles dropped where two regions disagree by over h/2
   long long subcell = 0;         // particles dropped on a feature thinner than a cell
+  int settle_passes = 0;         // passes of the step's settle onto the MLS surfaces
+  double settle_rms = 0.0;       // RMS distance its last pass moved the particles (cells)
 };
 
 // Smallest cosine (60 degrees) between a particle's normal and the MLS normal fitted at it,
@@ -107,10 +109,22 @@ struct FitOffsetRemoval {
   SlotView level_sets;         // which regions meet near a particle
   const RegionTable* regions;  // and their phases
 };
-void settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters& tracking,
-                              int region_count, const ParticleExchange& exchange,
-                              Particles& particles, int passes,
-                              const FitOffsetRemoval* offset_removal);
+// Passes stop after `max_passes`, or once a pass moved the particles by less than `tolerance`
+// cells RMS (0: every pass). A pass is a Jacobi sweep: it takes off most of the roughness
+// left by advection and reseeding, and what it moves decays to a floor of a few 1e-5 h
+// where the fit's own bias on a non-circular surface stays (the mode-2 drop: 4e-4, 2e-4,
+// 1.5e-4, 1e-4, 8e-5 h over five passes, then 3e-5 h). Given `offset_removal`, passes after
+// the first move only the particles of liquid-gas sheets, where the offset comes off, and
+// the tolerance is theirs: elsewhere each pass adds the offset again (8 passes a step, the
+// four bubbles' films shed pieces and the equal double bubble's wall bent 2.6%).
+struct SettleStats {
+  int passes = 0;         // passes made
+  double rms_step = 0.0;  // RMS distance the last pass moved the particles (cells)
+};
+SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters& tracking,
+                                     int region_count, const ParticleExchange& exchange,
+                                     Particles& particles, int max_passes, double tolerance,
+                                     const FitOffsetRemoval* offset_removal);
 
 // Halo width that every MLS query of particles_to_grid needs: closest particle within r_N,
 // and its neighbours within 1.25 r_mls.
