@@ -65,7 +65,7 @@ void Simulation::solve_flow() {
     // grows; at 3 it is 1.8% slow and loses energy slowly (fitted damped cosines of its
     // second moment; 2.5: -4.2%, 3.5: -2.8%). With the particles settled onto their MLS
     // surfaces every step (track_interfaces) it was -2.3% at D/h 12.8 and -1.5% at 25.6 with
-    // one pass, and radius 2 again worse (-3.4%); settled to tolerance, -0.8%, +0.2% and
+    // one pass, and radius 2 again worse (-3.4%); settled to tolerance, +3.1%, +0.4% and
     // -0.6% at D/h 6.4, 12.8 and 25.6 (kinetic-energy peaks). Fits near rank borders need
     // the neighbours' particles within the wider of the two radii.
     TrackingParameters curvature_fit = p.tracking;

@@ -116,7 +116,9 @@ struct FitOffsetRemoval {
 // 1.5e-4, 1e-4, 8e-5 h over five passes, then 3e-5 h). Given `offset_removal`, passes after
 // the first move only the particles of liquid-gas sheets, where the offset comes off, and
 // the tolerance is theirs: elsewhere each pass adds the offset again (8 passes a step, the
-// four bubbles' films shed pieces and the equal double bubble's wall bent 2.6%).
+// four bubbles' films shed pieces and the equal double bubble's wall bent 2.6%). The RMS is
+// summed over the ranks, so the number of passes can differ between rank counts only where
+// a pass's RMS lies within round-off of the tolerance.
 struct SettleStats {
   int passes = 0;         // passes made
   double rms_step = 0.0;  // RMS distance the last pass moved the particles (cells)
