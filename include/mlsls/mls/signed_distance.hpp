@@ -39,8 +39,12 @@ MLSLS_INLINE bool has_surface_geometry(SurfaceStatus status) {
   return status == SurfaceStatus::ok || status == SurfaceStatus::adjusted;
 }
 
-// Most neighbours one query may gather (the buffer lives on the stack / in GPU local memory).
-constexpr int kMaxSurfaceNeighbours = 512;
+// Most neighbours one query may gather (the buffer of indices lives on the stack / in GPU
+// local memory, 4 KiB). A 3D curvature fit (r = 3 h, neighbours within 1.25 r, 16 seeds per
+// cell) gathers about 490 on a sphere and up to 530 where the surface crowds its particles:
+// with 512 the fits at the poles of the 3D mode-2 drop (D/h 12.8) overflowed from t = 0.027
+// s, lost their curvature and so their pressure jump, and the drop blew up there.
+constexpr int kMaxSurfaceNeighbours = 1024;
 
 // Default MLS kernel radius r_mls in grid cells (r = r_mls h), chosen by `mlsls-bench
 // curvature` with particles at spacing h/2: r_mls = 2 meets the height-function curvature
