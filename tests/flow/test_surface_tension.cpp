@@ -148,5 +148,47 @@ TEST(SurfaceTension, CornerCurvatureIsBoundedByTheSmallestResolvedRadius) {
   MLSLS_CALL(VecDestroy(&jump));
 }
 
+// The curvature fits gather their neighbours within 1.25 r of the closest particle: in 3D at
+// r = 3 h with 16 seeds a cell that is about 490 particles, and where the flow crowds them
+// (the poles of the 3D mode-2 drop) over 530, past the old buffer of 512; the faces there lost
+// their curvature and the drop blew up. Here a sphere of D/h 12.8 is fitted at r = 3.5 h,
+// about 670 neighbours: every interface face must get its curvature from both regions, and
+// their mean |kappa| R / 2 is the quadratic fit's own on a sphere at r / R = 0.55, 1.0351
+// (Wendland-weighted quadrature; 1.0256 at r = 3 h), within 1%.
+TEST(SurfaceTension, CurvatureFitsOfASphereHaveRoomForCrowdedParticles3D) {
+  const double radius = 0.2, gamma = 1.0;
+  const Parameters p = testing::parameters_from(
+      "-dim 3 -grid_cells 32 -scene primitives -scene_spheres 0.5,0.5,0.5,0.2 "
+      "-scene_sphere_phase liquid -scene_ambient_phase gas -liquid_density 1 -gas_density 1e-3 "
+      "-surface_tension 1 -curvature_mls_radius 3.5 -output_every 0 -output_dir " +
+      testing::scratch_directory("crowded_fits_3d"));
+  Simulation simulation(PETSC_COMM_WORLD, p);
+  simulation.initialize();
+  const Grid& grid = simulation.grid();
+  Particles particles = simulation.particles();
+  const ParticleExchange exchange(grid);
+  TrackingParameters fit = p.tracking;
+  fit.mls_radius = p.curvature_mls_radius;
+  exchange.exchange_halo(
+      particles, std::max(tracking_halo_width(grid, p.tracking), tracking_halo_width(grid, fit)));
+  Vec jump = nullptr;
+  MLSLS_CALL(DMCreateGlobalVector(grid.face_dm(), &jump));
+  const SurfaceTensionStats stats =
+      surface_tension_jumps(grid, fit, particles, simulation.regions(), simulation.chi(),
+                            simulation.phi(), gamma, 1e300, jump);
+  PetscReal sum = 0.0;
+  MLSLS_CALL(VecNorm(jump, NORM_1, &sum));
+  const double mean_curvature = sum / gamma / static_cast<double>(stats.interface_faces);
+  PetscPrintf(PETSC_COMM_WORLD,
+              "sphere D/h 12.8, curvature fits at r = 3.5 h: %lld interface faces, %lld one-sided, "
+              "%lld without curvature; mean |kappa| R / 2 = %.4f\n",
+              stats.interface_faces, stats.one_sided, stats.no_curvature,
+              mean_curvature * radius / 2.0);
+  EXPECT_EQ(stats.no_curvature, 0);
+  EXPECT_EQ(stats.one_sided, 0);
+  EXPECT_NEAR(mean_curvature * radius / 2.0, 1.0351, 0.01);
+  MLSLS_CALL(VecDestroy(&jump));
+}
+
 }  // namespace
 }  // namespace mlsls
