@@ -353,7 +353,8 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
     t.monitor = monitor == PETSC_TRUE;
     PetscCall(PetscOptionsInt("-tracking_settle_passes",
                               "Passes of the particles onto their MLS surfaces each step (default "
-                              "8 with -flow, 0 without; fewer once -tracking_settle_tolerance is met)",
+                              "8 with -flow, 0 without; fewer once -tracking_settle_tolerance is "
+                              "met)",
                               nullptr, t.settle_passes, &t.settle_passes, nullptr));
     PetscCall(PetscOptionsReal("-tracking_settle_tolerance",
                                "A step's settle stops once a pass moves the particles by less "
@@ -455,9 +456,9 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
       p.walls[w] = name == "noslip" ? WallSlip::no_slip : WallSlip::free_slip;
     }
   }
-  require(
-      p.tracking.settle_passes >= -1 && p.tracking.settle_passes <= 16,
-      "-tracking_settle_passes: must lie in 0..16, got " + std::to_string(p.tracking.settle_passes));
+  require(p.tracking.settle_passes >= -1 && p.tracking.settle_passes <= 16,
+          "-tracking_settle_passes: must lie in 0..16, got " +
+              std::to_string(p.tracking.settle_passes));
   if (p.tracking.settle_passes < 0) p.tracking.settle_passes = p.flow ? 8 : 0;
   require(p.tracking.settle_tolerance >= 0.0 && p.tracking.settle_tolerance <= 0.1,
           "-tracking_settle_tolerance: must lie in [0, 0.1] cells, got " +

@@ -103,6 +103,25 @@ TEST(SurfaceTension, StaticDropHasTheLaplaceJump3D) {
   EXPECT_EQ(r.stats.bounded, 0);
 }
 
+// The tracking parameters of the surface-tension curvature fits (-curvature_mls_radius), and
+// the simulation's particles with the halo that both they and the tracking's fits need, as
+// Simulation::solve_flow gathers them.
+TrackingParameters curvature_fit_parameters(const Parameters& p) {
+  TrackingParameters fit = p.tracking;
+  fit.mls_radius = p.curvature_mls_radius;
+  return fit;
+}
+
+Particles particles_for_curvature_fits(const Simulation& simulation, const Parameters& p) {
+  const Grid& grid = simulation.grid();
+  Particles particles = simulation.particles();
+  const ParticleExchange exchange(grid);
+  const double halo = std::max(tracking_halo_width(grid, p.tracking),
+                               tracking_halo_width(grid, curvature_fit_parameters(p)));
+  exchange.exchange_halo(particles, halo);
+  return particles;
+}
+
 // The corners of a square are sharper than any grid resolves: their fits give curvatures
 // beyond (dim - 1) / (R_min h), which the jumps must not carry (-curvature_min_radius).
 TEST(SurfaceTension, CornerCurvatureIsBoundedByTheSmallestResolvedRadius) {
@@ -115,12 +134,8 @@ TEST(SurfaceTension, CornerCurvatureIsBoundedByTheSmallestResolvedRadius) {
   Simulation simulation(PETSC_COMM_WORLD, p);
   simulation.initialize();
   const Grid& grid = simulation.grid();
-  Particles particles = simulation.particles();
-  const ParticleExchange exchange(grid);
-  TrackingParameters fit = p.tracking;
-  fit.mls_radius = p.curvature_mls_radius;
-  exchange.exchange_halo(
-      particles, std::max(tracking_halo_width(grid, p.tracking), tracking_halo_width(grid, fit)));
+  const TrackingParameters fit = curvature_fit_parameters(p);
+  const Particles particles = particles_for_curvature_fits(simulation, p);
   Vec jump = nullptr;
   MLSLS_CALL(DMCreateGlobalVector(grid.face_dm(), &jump));
   auto largest_jump = [&](double max_curvature, SurfaceTensionStats* stats) {
@@ -165,12 +180,8 @@ TEST(SurfaceTension, CurvatureFitsOfASphereHaveRoomForCrowdedParticles3D) {
   Simulation simulation(PETSC_COMM_WORLD, p);
   simulation.initialize();
   const Grid& grid = simulation.grid();
-  Particles particles = simulation.particles();
-  const ParticleExchange exchange(grid);
-  TrackingParameters fit = p.tracking;
-  fit.mls_radius = p.curvature_mls_radius;
-  exchange.exchange_halo(
-      particles, std::max(tracking_halo_width(grid, p.tracking), tracking_halo_width(grid, fit)));
+  const TrackingParameters fit = curvature_fit_parameters(p);
+  const Particles particles = particles_for_curvature_fits(simulation, p);
   Vec jump = nullptr;
   MLSLS_CALL(DMCreateGlobalVector(grid.face_dm(), &jump));
   const SurfaceTensionStats stats =
