@@ -382,6 +382,7 @@ SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters&
     const Particles& sorted = surfaces.sorted();
     std::vector<double> feet(3 * particles.owned), normals(3 * particles.owned);
     std::vector<char> moved(particles.owned, 0);
+    double moved_squared[2] = {0.0, 0.0};  // sum of |foot - x|^2, particles: those going on
     for (int region = 0; region < region_count; ++region)
       for (size_t k = surfaces.begin(region); k < surfaces.end(region); ++k) {
         const size_t p = surfaces.origin(k);
@@ -403,21 +404,18 @@ SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters&
         for (int d = 0; d < grid.dim(); ++d)
           d2 += (foot[d] - sorted.position[d][k]) * (foot[d] - sorted.position[d][k]);
         if (!ok || d2 > 0.0625 * h * h) continue;  // more than h/4: keep the seeded point
-        moved[p] = offset_removal && !on_sheet ? 2 : 1;
+        moved[p] = 1;
+        if (!offset_removal || on_sheet) moved_squared[0] += d2, moved_squared[1] += 1.0;
         for (int d = 0; d < 3; ++d) feet[3 * p + d] = foot[d], normals[3 * p + d] = normal[d];
       }
     // All feet from the same particle positions (Jacobi), then moved together.
     particles.resize(particles.owned);
-    double moved_squared[2] = {0.0, 0.0};  // sum of |foot - x|^2, particles: those going on
     for (size_t p = 0; p < particles.owned; ++p) {
       if (!moved[p]) continue;
       for (int d = 0; d < grid.dim(); ++d) {
-        const double step = feet[3 * p + d] - particles.position[d][p];
-        if (moved[p] == 1) moved_squared[0] += step * step;
         particles.position[d][p] = feet[3 * p + d];
         particles.normal[d][p] = normals[3 * p + d];
       }
-      if (moved[p] == 1) moved_squared[1] += 1.0;
     }
     exchange.migrate(particles);
     ++stats.passes;
