@@ -86,13 +86,14 @@ void Simulation::solve_flow() {
   }
   // Divergence control (Kim et al. 2007): each region's volume error x = (V - V0) / V0
   // drives a source div u = -(k_p x + k_i integral x dt) in its cells, a PI controller with
-  // Kim's gains k_p = 2.3 / (25 dt), k_i = (k_p / 8.4)^2. Their dt is not the last step cut
+  // Kim's gains k_p = 2.3 / (25 dt), k_i = (k_p / 8.4)^2; -volume_control_steps sets the 25
+  // (parameters.hpp: what a slower control costs and saves). Their dt is not the last step cut
   // to -end_time (a sliver step's 1/dt gain turned the volume error into a velocity spike:
   // the oscillating drop's kinetic energy x14 in its last step of 2.4e-5 s), nor one the
   // advection limit cut (time_step.cpp: TimeStep::control).
   update_derived_fields();  // current region volumes
   const double gain_dt = std::max(dt_, control_dt_);
-  const double k_p = 2.3 / (25.0 * gain_dt), k_i = (k_p / 8.4) * (k_p / 8.4);
+  const double k_p = 2.3 / (p.volume_control_steps * gain_dt), k_i = (k_p / 8.4) * (k_p / 8.4);
   // The source moves a region's boundary by s V dt / A per step, at most s dt R / dim (a
   // sphere of the same volume has the least area A). It is held to h / 10 per step, the
   // particles' own correction cap (grid_to_particles), and the integral stops while it is
@@ -103,7 +104,8 @@ void Simulation::solve_flow() {
   std::vector<double> source(regions_.size(), 0.0);
   for (size_t r = 0; r < regions_.size(); ++r) {
     Region& region = regions_[r];
-    if (!(region.target_volume > 0.0) || !(region.volume > 0.0)) continue;
+    if (p.volume_control_steps == 0.0 || !(region.target_volume > 0.0) || !(region.volume > 0.0))
+      continue;
     const double error = (region.volume - region.target_volume) / region.target_volume;
     const double radius =
         dim == 2 ? std::sqrt(region.volume / M_PI) : std::cbrt(3.0 * region.volume / (4.0 * M_PI));

@@ -74,6 +74,7 @@ const char* const kNumericOptions[] = {"-dim",
                                        "-gas_density",
                                        "-surface_tension",
                                        "-pressure_reuse_steps",
+                                       "-volume_control_steps",
                                        "-liquid_viscosity",
                                        "-gas_viscosity",
                                        "-vortex_period",
@@ -253,6 +254,10 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
                               "change (rebuilt sooner when a solve needs twice the iterations); "
                               "0: rebuilt whenever they change",
                               nullptr, p.pressure_reuse_steps, &p.pressure_reuse_steps, nullptr));
+    PetscCall(PetscOptionsReal("-volume_control_steps",
+                               "Response time of the divergence control that holds each "
+                               "region's volume (steps; 0: off)",
+                               nullptr, p.volume_control_steps, &p.volume_control_steps, nullptr));
     PetscCall(PetscOptionsEList("-velocity_limiter",
                                 "MacCormack limiter of the velocity advection: none, clamp to the "
                                 "stencil's bounds, or revert to semi-Lagrangian there",
@@ -433,6 +438,10 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   require(p.gas_density > 0, "-gas_density: must be positive");
   require(p.surface_tension >= 0, "-surface_tension: must be >= 0");
   require(p.pressure_reuse_steps >= 0, "-pressure_reuse_steps: must be >= 0");
+  require(p.volume_control_steps == 0.0 ||
+              (p.volume_control_steps >= 5.0 && p.volume_control_steps <= 1e4),
+          "-volume_control_steps: must be 0 (off) or lie in [5, 10000] steps, got " +
+              std::to_string(p.volume_control_steps));
   require(p.liquid_viscosity >= 0, "-liquid_viscosity: must be >= 0");
   require(p.gas_viscosity >= 0, "-gas_viscosity: must be >= 0");
   require(p.flow || (p.liquid_viscosity == 0 && p.gas_viscosity == 0),

@@ -42,6 +42,8 @@ mlsls_cli_error(curvature_radius_range "-curvature_mls_radius: must lie in \\[1,
                 -curvature_mls_radius 0.5)
 mlsls_cli_error(settle_tolerance_range "-tracking_settle_tolerance: must lie in \\[0, 0.1\\] cells"
                 -tracking_settle_tolerance -1)
+mlsls_cli_error(volume_control_range "-volume_control_steps: must be 0 \\(off\\) or lie in \\[5, 10000\\] steps"
+                -volume_control_steps 2)
 # Failures mid-run name the step and the stage, and write the last good state first.
 mlsls_cli_error(zero_time_step "step 1, stage time_step: dt = 0.000000 s from the gas-gas film capillary limit.*wrote the last good state \\(step 0"
                 -flow -surface_tension 1e308 -max_steps 3)

@@ -101,6 +101,12 @@ struct Parameters {
   // Steps one pressure preconditioner may serve while the face densities change
   // (PressureProjectionParameters::reuse_steps); 0: rebuilt whenever they change.
   PetscInt pressure_reuse_steps = 0;
+  // Response time of the divergence control (Kim 2007; flow_step.cpp), in steps: the
+  // proportional gain is 2.3 / (steps dt); 0 turns the control off. On the inviscid mode-2
+  // drop (D/h 12.8, 1053 steps, 14 kinetic-energy peaks) with 25, 100, 400 and off: volume
+  // drift at step 1000 -0.005%, +0.005%, -0.32%, -1.86% (the moving interface's own loss);
+  // energy decay 3.56, 3.32, 3.34, 3.37 per second. So the control is not what damps it.
+  double volume_control_steps = 25.0;
   // MLS kernel radius (cells) of the curvature fits of the surface-tension jumps; the
   // tracking's own fits keep -tracking_mls_radius. Wider than the tracking's 2: the
   // curvature of moving particles is noise-limited (see flow_step.cpp).
