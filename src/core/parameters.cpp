@@ -562,6 +562,18 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   return true;
 }
 
+void claim_solve_time_options(const char* prefix) {
+  const char* const read_in_solve[] = {
+      "-ksp_converged_reason", "-ksp_converged_rate",    "-ksp_view",
+      "-ksp_view_pre",         "-ksp_view_mat",          "-ksp_view_pmat",
+      "-ksp_view_rhs",         "-ksp_view_solution",     "-ksp_view_final_residual",
+      "-ksp_view_eigenvalues", "-ksp_view_singularvalues"};
+  for (const char* name : read_in_solve) {
+    PetscBool set = PETSC_FALSE;
+    MLSLS_CALL(PetscOptionsHasName(nullptr, prefix, name, &set));  // counts it as used
+  }
+}
+
 void require_no_unused_options() {
   PetscInt count = 0;
   char** names = nullptr;

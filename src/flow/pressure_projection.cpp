@@ -15,6 +15,7 @@
 #include <string>
 
 #include "mlsls/core/error.hpp"
+#include "mlsls/core/parameters.hpp"
 #include "mlsls/grid/dmda_arrays.hpp"
 
 namespace mlsls {
@@ -60,6 +61,8 @@ PetscInt multigrid_levels(DM dm) {
 //   out again once read, so that it is never reported as unused.
 // - PCMG reads its levels' options (-pressure_mg_levels_*, -pressure_mg_coarse_*) only at its
 //   first set-up, after the check for unused options: they are read here, so that they count.
+// - KSPSolve reads its viewers (-pressure_ksp_converged_reason, -pressure_ksp_view) after that
+//   check too: claim_solve_time_options counts them.
 void set_from_options(KSP ksp) {
   const char* const coarse_options[] = {"-pressure_pc_hypre_boomeramg_relax_type_coarse",
                                         "-pressure_mg_coarse_pc_hypre_boomeramg_relax_type_coarse"};
@@ -83,6 +86,7 @@ void set_from_options(KSP ksp) {
   }
   for (int o = 0; o < 2; ++o)
     if (!given[o]) MLSLS_CALL(PetscOptionsClearValue(nullptr, coarse_options[o]));
+  claim_solve_time_options("pressure_");
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "mlsls/core/error.hpp"
+#include "mlsls/core/parameters.hpp"
 #include "mlsls/grid/dmda_arrays.hpp"
 
 namespace mlsls {
@@ -61,6 +62,7 @@ ViscousDiffusion::ViscousDiffusion(const Grid& grid, const std::array<WallSlip, 
   MLSLS_CALL(KSPSetTolerances(ksp_, 1e-10, PETSC_DEFAULT, PETSC_DEFAULT, 1000));
   MLSLS_CALL(KSPSetInitialGuessNonzero(ksp_, PETSC_TRUE));  // from u*
   MLSLS_CALL(KSPSetFromOptions(ksp_));
+  claim_solve_time_options("viscous_");
 }
 
 ViscousDiffusion::~ViscousDiffusion() {

@@ -44,6 +44,14 @@ mlsls_cli_error(settle_tolerance_range "-tracking_settle_tolerance: must lie in 
                 -tracking_settle_tolerance -1)
 mlsls_cli_error(volume_control_range "-volume_control_steps: must be 0 \\(off\\) or lie in \\[5, 10000\\] steps"
                 -volume_control_steps 2)
+# PETSc's solve-time viewers of the pressure KSP are options like any other (KSPSolve reads
+# them after the check for unused options).
+add_test(NAME cli.pressure_converged_reason
+         COMMAND ${RUN} -output_dir ${CLI_DIR}/out_converged_reason -max_steps 1 -output_every 0
+                 -pressure_ksp_converged_reason)
+set_tests_properties(cli.pressure_converged_reason PROPERTIES
+                     PASS_REGULAR_EXPRESSION "Linear pressure_ solve converged due to CONVERGED_"
+                     FAIL_REGULAR_EXPRESSION "error")
 # Failures mid-run name the step and the stage, and write the last good state first.
 mlsls_cli_error(zero_time_step "step 1, stage time_step: dt = 0.000000 s from the gas-gas film capillary limit.*wrote the last good state \\(step 0"
                 -flow -surface_tension 1e308 -max_steps 3)

@@ -133,6 +133,11 @@ bool read_parameters(MPI_Comm comm, Parameters& parameters);
 // silently fall back to a default.
 void require_no_unused_options();
 
+// Marks the KSP options with `prefix` that PETSc reads only inside KSPSolve (the viewers
+// -<prefix>ksp_converged_reason, -<prefix>ksp_view and the like), after the check above, as
+// used: a solver built before the check calls it, so that they are not refused as unused.
+void claim_solve_time_options(const char* prefix);
+
 double cell_size(const Parameters& p, int axis);
 
 }  // namespace mlsls
