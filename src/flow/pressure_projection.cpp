@@ -11,6 +11,7 @@
 #include <petsctime.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -403,20 +404,40 @@ PressureSolveStats PressureProjection::project(double dt, Vec face_velocity, Vec
   // (it is up to round-off: each interior face enters two cells with opposite signs).
   if (constants_) MLSLS_CALL(MatNullSpaceRemove(constants_, rhs_));
   MLSLS_CALL(VecNorm(rhs_, NORM_2, &stats.rhs_norm));
+  // The last pressure starts CG only where it is closer to the new one than zero is. A warm
+  // start far from it (||b - A p|| = 76 ||b|| at step 4 of life_cycle_of_a_bubble_3d.opts at
+  // 64^3, density ratio 830) asked CG for a reduction of rtol ||b|| / ||r_0|| = 1.3e-12,
+  // below what round-off left it: CG ended with DIVERGED_INDEFINITE_PC at 1.5e-9 (||b|| 6.7);
+  // from zero the same solve converges in 17 iterations. Past 1e5 ||b|| PETSc's dtol calls
+  // the solve diverged before its first iteration. Costs one product with the matrix.
+  Vec residual = nullptr;
+  MLSLS_CALL(VecDuplicate(rhs_, &residual));
+  MLSLS_CALL(MatMult(operator_, pressure, residual));
+  MLSLS_CALL(VecAYPX(residual, -1.0, rhs_));
+  MLSLS_CALL(VecNorm(residual, NORM_2, &stats.initial_residual_norm));
+  if (stats.initial_residual_norm > stats.rhs_norm) {
+    MLSLS_CALL(VecSet(pressure, 0.0));
+    stats.initial_residual_norm = stats.rhs_norm;
+    stats.warm_start = false;
+  }
   MLSLS_CALL(KSPSolve(ksp_, rhs_, pressure));
   KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
   MLSLS_CALL(KSPGetConvergedReason(ksp_, &reason));
   MLSLS_CALL(KSPGetIterationNumber(ksp_, &stats.iterations));
-  if (reason < 0)
+  PetscReal last_residual = 0.0;
+  MLSLS_CALL(KSPGetResidualNorm(ksp_, &last_residual));
+  if (reason < 0) {
+    VecDestroy(&residual);
+    char norms[128];
+    std::snprintf(norms, sizeof(norms), " (residual %.3e, right-hand side %.3e)", last_residual,
+                  stats.rhs_norm);
     throw StepFailure(std::string("pressure solve diverged: ") + KSPConvergedReasons[reason] +
-                      " after " + std::to_string(stats.iterations) +
-                      " iterations");
+                      " after " + std::to_string(stats.iterations) + " iterations" + norms);
+  }
   if (preconditioner_age_ == 0) fresh_iterations_ = stats.iterations;
   if (stats.iterations > 2 * fresh_iterations_ + 2) preconditioner_stale_ = true;
   ++preconditioner_age_;
   if (constants_) MLSLS_CALL(MatNullSpaceRemove(constants_, pressure));  // zero mean
-  Vec residual = nullptr;
-  MLSLS_CALL(VecDuplicate(rhs_, &residual));
   MLSLS_CALL(MatMult(operator_, pressure, residual));
   MLSLS_CALL(VecAYPX(residual, -1.0, rhs_));
   MLSLS_CALL(VecNorm(residual, NORM_2, &stats.residual_norm));

@@ -425,6 +425,43 @@ TEST(PressureProjection, ReusesOperatorAndWarmStarts) {
   VecDestroy(&start);
 }
 
+// A warm start far from the new pressure: CG starts from zero instead when zero is closer.
+// In 3D (PCMG with BoomerAMG on its coarsest level), density ratio 1000, the second
+// right-hand side is 1e-6 of the first and the first pressure would be its warm start,
+// ||b - A p|| = 1e6 ||b||: PETSc's dtol (1e5) called the solve diverged before its first
+// iteration (DIVERGED_DTOL). At 76 ||b||, step 4 of life_cycle_of_a_bubble_3d.opts at 64^3
+// (density ratio 830) asked CG for a reduction below round-off and it ended with
+// DIVERGED_INDEFINITE_PC. From zero, the field's divergence falls by rtol as in test 1.
+TEST(PressureProjection, WarmStartFarFromTheNewPressureConverges) {
+  Grid grid(PETSC_COMM_WORLD, testing::parameters_from("-dim 3 -grid_cells 32"));
+  Fields f(grid);
+  set_drop(grid, Drop{}, f);
+  Vec start = nullptr;
+  DMCreateGlobalVector(grid.face_dm(), &start);
+  fill_faces(grid, start, [&](int d, const auto& q) {
+    return q[d] == 0 || q[d] == grid.cells()[d] ? 0.0 : random_of_face(d, q[0], q[1], q[2]);
+  });
+  PressureProjection projection(grid);
+  projection.set_face_density(f.density);
+  VecCopy(start, f.velocity);
+  projection.project(1e-3, f.velocity, f.pressure);  // a large pressure: the warm start
+  VecCopy(start, f.velocity);
+  VecScale(f.velocity, 1e-6);
+  const double before = max_divergence(grid, f.velocity);
+  PressureSolveStats stats;
+  ASSERT_NO_THROW(stats = projection.project(1e-3, f.velocity, f.pressure));
+  const double after = max_divergence(grid, f.velocity);
+  PetscPrintf(PETSC_COMM_WORLD,
+              "  far warm start: started from %s, ||b|| %.3e, %d iterations to %.3e; "
+              "max|div u| %.3e -> %.3e (relative %.2e)\n",
+              stats.warm_start ? "the last pressure" : "zero", stats.rhs_norm,
+              int(stats.iterations), stats.residual_norm, before, after, after / before);
+  EXPECT_FALSE(stats.warm_start);
+  EXPECT_LT(stats.residual_norm, 1e-9 * stats.rhs_norm);
+  EXPECT_LT(after / before, 1e-8);
+  VecDestroy(&start);
+}
+
 // A solve that stops short is an error naming the reason, not a silent wrong pressure.
 TEST(PressureProjection, DivergedSolveThrows) {
   Grid grid(PETSC_COMM_WORLD, testing::parameters_from("-dim 2 -grid_cells 32"));

@@ -35,6 +35,8 @@ struct PressureSolveStats {
   PetscInt iterations = 0;
   double residual_norm = 0.0;  // true residual ||b - A p||_2 after the solve
   double rhs_norm = 0.0;       // ||b||_2
+  double initial_residual_norm = 0.0;  // ||b - A p_0||_2 of the start CG took
+  bool warm_start = true;  // p_0 the last pressure (false: zero, the closer of the two)
   bool operator_rebuilt = false;
   double setup_seconds = 0.0;  // assembly and preconditioner set-up (zero when reused)
   double solve_seconds = 0.0;  // KSPSolve and the velocity update
