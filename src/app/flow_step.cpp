@@ -139,6 +139,7 @@ void Simulation::solve_flow() {
     throw StepFailure(std::string("stage projection: ") + failure.what());
   }
   solver_iterations_ = stats.iterations;
+  solver_round_off_stop_ = stats.round_off_stop;
   MLSLS_CALL(PetscLogStagePop());
   stage_seconds_.projection += MPI_Wtime() - start;
 }

@@ -426,9 +426,10 @@ void Simulation::run() {
     MLSLS_CALL(VecNorm(face_velocity_, NORM_INFINITY, &max_speed));
     PetscPrintf(comm_,
                 "step %6d  t %.6e s  dt %.3e s  CFL %.3f  regions %zu  particles %lld  "
-                "solver_its %d%s  wall %.3e s/step  left %.1f s\n",
+                "solver_its %d%s%s  wall %.3e s/step  left %.1f s\n",
                 static_cast<int>(step_), time_, dt_, max_speed * dt_ / grid_->h(), regions_.size(),
                 tracking_stats_.particles, static_cast<int>(solver_iterations_),
+                solver_round_off_stop_ ? " (at round-off)" : "",
                 viscous_ ? ("  viscous_its " + std::to_string(viscous_iterations_)).c_str() : "",
                 wall,
                 per_step * std::max(0.0, steps_left));

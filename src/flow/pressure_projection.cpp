@@ -426,6 +426,26 @@ PressureSolveStats PressureProjection::project(double dt, Vec face_velocity, Vec
   MLSLS_CALL(KSPGetIterationNumber(ksp_, &stats.iterations));
   PetscReal last_residual = 0.0;
   MLSLS_CALL(KSPGetResidualNorm(ksp_, &last_residual));
+  if (reason == KSP_DIVERGED_INDEFINITE_PC) {
+    // CG stops when (r, B r) turns negative. Where the residual has reached the round-off
+    // floor of the preconditioner, that is round-off, not an indefinite B, and the pressure
+    // is as good as the arithmetic allows: at step 1 of life_cycle_of_a_bubble_3d.opts at
+    // 128^3 (density ratio 830, from zero) it came after 27 iterations at 4e-10 ||b||, short
+    // of rtol 1e-10. Such a solve counts as converged when its true residual is within 100
+    // rtol ||b||; an indefinite B stops far above that (the 3D merging bubbles at 128^3,
+    // step 1: 2e-2 ||b|| after 7 iterations) and stays an error.
+    PetscReal rtol = 0.0;
+    MLSLS_CALL(KSPGetTolerances(ksp_, &rtol, nullptr, nullptr, nullptr));
+    if (constants_) MLSLS_CALL(MatNullSpaceRemove(constants_, pressure));
+    PetscReal true_residual = 0.0;
+    MLSLS_CALL(MatMult(operator_, pressure, residual));
+    MLSLS_CALL(VecAYPX(residual, -1.0, rhs_));
+    MLSLS_CALL(VecNorm(residual, NORM_2, &true_residual));
+    if (true_residual <= 100.0 * rtol * stats.rhs_norm) {
+      reason = KSP_CONVERGED_ITERATING;  // accepted below
+      stats.round_off_stop = true;
+    }
+  }
   if (reason < 0) {
     VecDestroy(&residual);
     char norms[128];

@@ -167,6 +167,7 @@ class Simulation {
   Vec face_jump_ = nullptr;          // [p] = k gamma kappa on interface faces
   Vec target_divergence_ = nullptr;  // per cell: its region's divergence-control source
   PetscInt solver_iterations_ = 0;
+  bool solver_round_off_stop_ = false;  // the pressure CG stopped at its round-off floor
   StageTimes stage_seconds_;  // this rank's
 };
 

@@ -37,6 +37,7 @@ struct PressureSolveStats {
   double rhs_norm = 0.0;       // ||b||_2
   double initial_residual_norm = 0.0;  // ||b - A p_0||_2 of the start CG took
   bool warm_start = true;  // p_0 the last pressure (false: zero, the closer of the two)
+  bool round_off_stop = false;  // CG stopped at the round-off floor, within 100 rtol ||b||
   bool operator_rebuilt = false;
   double setup_seconds = 0.0;  // assembly and preconditioner set-up (zero when reused)
   double solve_seconds = 0.0;  // KSPSolve and the velocity update
