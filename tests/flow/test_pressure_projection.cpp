@@ -462,6 +462,32 @@ TEST(PressureProjection, WarmStartFarFromTheNewPressureConverges) {
   VecDestroy(&start);
 }
 
+// At density ratio 1e8 (3D, 32^3, a drop of rho 1000 in gas of 1e-5) the round-off floor of
+// CG with PCMG lies above rtol 1e-10: CG ends with DIVERGED_INDEFINITE_PC after 7 iterations
+// at a true residual of 1.2e-10 ||b||. Within 100 rtol ||b|| that counts as converged, said
+// so in the stats, as step 1 of the 3D life cycle of a bubble at 128^3 (density ratio 830)
+// needed: it stopped so at 4e-10 ||b||.
+TEST(PressureProjection, StopAtTheRoundOffFloorCountsAsConverged) {
+  Grid grid(PETSC_COMM_WORLD, testing::parameters_from("-dim 3 -grid_cells 32"));
+  Fields f(grid);
+  set_drop(grid, Drop{}, f);
+  fill_faces(grid, f.velocity, [&](int d, const auto& q) {
+    return q[d] == 0 || q[d] == grid.cells()[d] ? 0.0 : random_of_face(d, q[0], q[1], q[2]);
+  });
+  compute_face_density(grid, f.phi, f.chi, {1e-5, 1000.0}, f.density);
+  PressureProjection projection(grid);
+  projection.set_face_density(f.density);
+  PressureSolveStats stats;
+  ASSERT_NO_THROW(stats = projection.project(1e-3, f.velocity, f.pressure));
+  PetscPrintf(PETSC_COMM_WORLD,
+              "  round-off floor: %d iterations, residual %.3e of ||b|| %.3e (%.1e), "
+              "stopped at round-off: %s\n",
+              int(stats.iterations), stats.residual_norm, stats.rhs_norm,
+              stats.residual_norm / stats.rhs_norm, stats.round_off_stop ? "yes" : "no");
+  EXPECT_TRUE(stats.round_off_stop);
+  EXPECT_LE(stats.residual_norm, 1e-8 * stats.rhs_norm);
+}
+
 // A solve that stops short is an error naming the reason, not a silent wrong pressure.
 TEST(PressureProjection, DivergedSolveThrows) {
   Grid grid(PETSC_COMM_WORLD, testing::parameters_from("-dim 2 -grid_cells 32"));
