@@ -52,7 +52,7 @@ PetscInt multigrid_levels(DM dm) {
   return levels;
 }
 
-// KSPSetFromOptions for the pressure KSP, with two things PETSc's defaults get wrong here.
+// KSPSetFromOptions for the pressure KSP, with what PETSc's defaults get wrong here.
 // - BoomerAMG's coarsest level relaxes (symmetric Gauss-Seidel/Jacobi) instead of hypre's
 //   Gaussian elimination. In a closed box the pressure matrix is singular (constants), and
 //   elimination on its singular coarsest matrix made the V-cycle indefinite: CG stopped with
@@ -60,18 +60,28 @@ PetscInt multigrid_levels(DM dm) {
 //   and air's viscosities (density ratio 830). PCHYPRE sets this only through options: for
 //   BoomerAMG alone and as PCMG's coarse solver, each goes in where the user gave none and
 //   out again once read, so that it is never reported as unused.
+// - PCMG's levels smooth by Richardson with (processor-local symmetric) SOR, not PETSc's
+//   Chebyshev, whose bounds come from a 10-step GMRES estimate of the largest eigenvalue: at
+//   step 1 of merging_bubbles_3d.opts at 128^3 (130 regions, density ratio 830) that estimate
+//   fell short and the V-cycle was indefinite (DIVERGED_INDEFINITE_PC after 7 iterations at
+//   2e-2 ||b||); SOR sweeps need no estimate and the step converges in 44 iterations. On the
+//   3D mode-2 drop at 64^3, 2 ranks: 8 iterations a step against Chebyshev's 10, the
+//   projection 8% faster. -pressure_mg_levels_ksp_type chebyshev gives PETSc's back.
 // - PCMG reads its levels' options (-pressure_mg_levels_*, -pressure_mg_coarse_*) only at its
 //   first set-up, after the check for unused options: they are read here, so that they count.
 // - KSPSolve reads its viewers (-pressure_ksp_converged_reason, -pressure_ksp_view) after that
 //   check too: claim_solve_time_options counts them.
 void set_from_options(KSP ksp) {
-  const char* const coarse_options[] = {"-pressure_pc_hypre_boomeramg_relax_type_coarse",
-                                        "-pressure_mg_coarse_pc_hypre_boomeramg_relax_type_coarse"};
-  PetscBool given[2] = {PETSC_FALSE, PETSC_FALSE};
-  for (int o = 0; o < 2; ++o) {
-    MLSLS_CALL(PetscOptionsHasName(nullptr, nullptr, coarse_options[o], &given[o]));
-    if (!given[o])
-      MLSLS_CALL(PetscOptionsSetValue(nullptr, coarse_options[o], "symmetric-SOR/Jacobi"));
+  const char* const defaults[][2] = {
+      {"-pressure_pc_hypre_boomeramg_relax_type_coarse", "symmetric-SOR/Jacobi"},
+      {"-pressure_mg_coarse_pc_hypre_boomeramg_relax_type_coarse", "symmetric-SOR/Jacobi"},
+      {"-pressure_mg_levels_ksp_type", "richardson"},
+      {"-pressure_mg_levels_pc_type", "sor"}};
+  constexpr int kDefaults = sizeof(defaults) / sizeof(defaults[0]);
+  PetscBool given[kDefaults] = {};
+  for (int o = 0; o < kDefaults; ++o) {
+    MLSLS_CALL(PetscOptionsHasName(nullptr, nullptr, defaults[o][0], &given[o]));
+    if (!given[o]) MLSLS_CALL(PetscOptionsSetValue(nullptr, defaults[o][0], defaults[o][1]));
   }
   MLSLS_CALL(KSPSetFromOptions(ksp));
   PC pc = nullptr;
@@ -85,8 +95,8 @@ void set_from_options(KSP ksp) {
     MLSLS_CALL(PCMGGetSmoother(pc, level, &smoother));
     MLSLS_CALL(KSPSetFromOptions(smoother));
   }
-  for (int o = 0; o < 2; ++o)
-    if (!given[o]) MLSLS_CALL(PetscOptionsClearValue(nullptr, coarse_options[o]));
+  for (int o = 0; o < kDefaults; ++o)
+    if (!given[o]) MLSLS_CALL(PetscOptionsClearValue(nullptr, defaults[o][0]));
   claim_solve_time_options("pressure_");
 }
 
@@ -187,8 +197,8 @@ PressureProjection::PressureProjection(const Grid& grid,
   MLSLS_CALL(KSPSetType(ksp_, KSPCG));
   PC pc = nullptr;
   MLSLS_CALL(KSPGetPC(ksp_, &pc));
-  // 3D: geometric multigrid on the DMDA levels (Galerkin coarse operators, Chebyshev/Jacobi
-  // smoothing) with BoomerAMG on the coarsest level, the fastest choice at 64^3 and 128^3,
+  // 3D: geometric multigrid on the DMDA levels (Galerkin coarse operators, Richardson/SOR
+  // smoothing: set_from_options) with BoomerAMG on the coarsest level, the fastest choice at 64^3 and 128^3,
   // density ratio 1000, on 2 ranks here and on 16 (set-up 0.31 s against 4.2 s for BoomerAMG
   // at 128^3, same solve time). 2D: BoomerAMG alone, 5 to 9 times faster than PCMG from 128^2
   // to 1024^2, where the Q0 transfers let PCMG's iterations grow from 25 to 70.
