@@ -59,6 +59,13 @@ void fill_faces(const Grid& grid, Vec v, const FaceFunction& value) {
   VecRestoreArray(v, &a);
 }
 
+// random_of_face on every face but the walls' (zero there, as the projection keeps them).
+void fill_random_interior_faces(const Grid& grid, Vec v) {
+  fill_faces(grid, v, [&](int d, const auto& q) {
+    return q[d] == 0 || q[d] == grid.cells()[d] ? 0.0 : random_of_face(d, q[0], q[1], q[2]);
+  });
+}
+
 // Largest |div u| over the cells, counting wall faces as they are stored.
 double max_divergence(const Grid& grid, Vec face_velocity, Vec target = nullptr) {
   const int dim = grid.dim();
@@ -438,9 +445,7 @@ TEST(PressureProjection, WarmStartFarFromTheNewPressureConverges) {
   set_drop(grid, Drop{}, f);
   Vec start = nullptr;
   DMCreateGlobalVector(grid.face_dm(), &start);
-  fill_faces(grid, start, [&](int d, const auto& q) {
-    return q[d] == 0 || q[d] == grid.cells()[d] ? 0.0 : random_of_face(d, q[0], q[1], q[2]);
-  });
+  fill_random_interior_faces(grid, start);
   PressureProjection projection(grid);
   projection.set_face_density(f.density);
   VecCopy(start, f.velocity);
@@ -471,9 +476,7 @@ TEST(PressureProjection, StopAtTheRoundOffFloorCountsAsConverged) {
   Grid grid(PETSC_COMM_WORLD, testing::parameters_from("-dim 3 -grid_cells 32"));
   Fields f(grid);
   set_drop(grid, Drop{}, f);
-  fill_faces(grid, f.velocity, [&](int d, const auto& q) {
-    return q[d] == 0 || q[d] == grid.cells()[d] ? 0.0 : random_of_face(d, q[0], q[1], q[2]);
-  });
+  fill_random_interior_faces(grid, f.velocity);
   compute_face_density(grid, f.phi, f.chi, {1e-5, 1000.0}, f.density);
   PressureProjection projection(grid);
   projection.set_face_density(f.density);
