@@ -198,9 +198,9 @@ PressureProjection::PressureProjection(const Grid& grid,
   PC pc = nullptr;
   MLSLS_CALL(KSPGetPC(ksp_, &pc));
   // 3D: geometric multigrid on the DMDA levels (Galerkin coarse operators, Richardson/SOR
-  // smoothing: set_from_options) with BoomerAMG on the coarsest level, the fastest choice at 64^3 and 128^3,
-  // density ratio 1000, on 2 ranks here and on 16 (set-up 0.31 s against 4.2 s for BoomerAMG
-  // at 128^3, same solve time). 2D: BoomerAMG alone, 5 to 9 times faster than PCMG from 128^2
+  // smoothing: set_from_options) with BoomerAMG on the coarsest level, the fastest choice at
+  // 64^3 and 128^3, density ratio 1000, on 2 ranks here and on 16 (set-up 0.31 s against
+  // 4.2 s for BoomerAMG at 128^3, same solve time). 2D: BoomerAMG alone, 5 to 9 times faster than PCMG from 128^2
   // to 1024^2, where the Q0 transfers let PCMG's iterations grow from 25 to 70.
   // (mlsls-bench pressure; the table is in README.md.) Each stays one option away:
   // -pressure_pc_type hypre|mg|gamg.
