@@ -63,6 +63,8 @@ const char kUsage[] =
     "                             on the coarsest level) [all four]; the default is\n"
     "                             mg_hypre in 3D, boomeramg in 2D\n"
     "              -density_ratio R [1000]  -rtol R [1e-8]  -table 0|1\n"
+    "              -pressure_* OPTION VALUE: PETSc options for every solver, after its\n"
+    "                             own (-pressure_mg_levels_ksp_type chebyshev)\n"
     "  advect      MAC velocity advection (advect_velocity.hpp) of the cellular flow of a\n"
     "              closed box by itself: time per step (largest over ranks) and the fraction\n"
     "              of faces limited, per grid size and scheme. Any number of ranks.\n"

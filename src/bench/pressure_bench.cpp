@@ -89,7 +89,7 @@ Row run_one(const PressureBenchOptions& options, long n, const std::string& solv
   Row row;
   row.solver = solver;
   row.cells = n;
-  ScopedOptions scope(solver_options(solver, n, options.rtol));
+  ScopedOptions scope(solver_options(solver, n, options.rtol) + " " + options.pressure_options);
   Parameters p;
   p.dim = options.dim;
   const PetscInt cells = static_cast<PetscInt>(n);
@@ -198,6 +198,9 @@ bool parse_pressure_bench_args(int argc, const char* const* argv, PressureBenchO
       ok = parse_value(value, options.rtol) && options.rtol > 0;
     } else if (key == "-table") {
       ok = parse_value(value, options.table);
+    } else if (key.rfind("-pressure_", 0) == 0) {
+      options.pressure_options += key + " " + value + " ";
+      ok = true;
     } else {
       error = "unknown option " + key;
       return false;

@@ -21,6 +21,9 @@ struct PressureBenchOptions {
   double density_ratio = 1000;  // liquid / gas
   double rtol = 1e-8;           // -pressure_ksp_rtol of every solver
   bool table = true;            // also print a human-readable table ('#' lines)
+  // -pressure_* options given to the bench ("-pressure_mg_levels_ksp_type chebyshev ..."),
+  // applied to every solver after its own: one option away, as in mlsls.
+  std::string pressure_options;
 };
 
 bool parse_pressure_bench_args(int argc, const char* const* argv, PressureBenchOptions& options,

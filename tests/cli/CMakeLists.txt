@@ -52,6 +52,13 @@ add_test(NAME cli.pressure_converged_reason
 set_tests_properties(cli.pressure_converged_reason PROPERTIES
                      PASS_REGULAR_EXPRESSION "Linear pressure_ solve converged due to CONVERGED_"
                      FAIL_REGULAR_EXPRESSION "error")
+# mlsls-bench pressure passes -pressure_* options to every solver after its own: one CG
+# iteration cannot reach rtol, so the row reports the solve's DIVERGED_ITS.
+add_test(NAME cli.bench_pressure_options
+         COMMAND ${MLSLS_MPIEXEC} ${MLSLS_MPIEXEC_FLAGS} -n 2 $<TARGET_FILE:mlsls-bench> pressure
+                 -dim 2 -grid_cells 32 -solvers boomeramg -pressure_ksp_max_it 1)
+set_tests_properties(cli.bench_pressure_options PROPERTIES
+                     PASS_REGULAR_EXPRESSION "DIVERGED_ITS")
 # Failures mid-run name the step and the stage, and write the last good state first.
 mlsls_cli_error(zero_time_step "step 1, stage time_step: dt = 0.000000 s from the gas-gas film capillary limit.*wrote the last good state \\(step 0"
                 -flow -surface_tension 1e308 -max_steps 3)
