@@ -93,7 +93,8 @@ void Simulation::solve_flow() {
   // advection limit cut (time_step.cpp: TimeStep::control).
   update_derived_fields();  // current region volumes
   const double gain_dt = std::max(dt_, control_dt_);
-  const double k_p = 2.3 / (p.volume_control_steps * gain_dt), k_i = (k_p / 8.4) * (k_p / 8.4);
+  const double k_p = p.volume_control_steps > 0.0 ? 2.3 / (p.volume_control_steps * gain_dt) : 0.0;
+  const double k_i = (k_p / 8.4) * (k_p / 8.4);
   // The source moves a region's boundary by s V dt / A per step, at most s dt R / dim (a
   // sphere of the same volume has the least area A). It is held to h / 10 per step, the
   // particles' own correction cap (grid_to_particles), and the integral stops while it is
@@ -102,10 +103,9 @@ void Simulation::solve_flow() {
   // bubbles' energy in 0.1 s.
   const int dim = static_cast<int>(p.dim);
   std::vector<double> source(regions_.size(), 0.0);
-  for (size_t r = 0; r < regions_.size(); ++r) {
+  for (size_t r = 0; p.volume_control_steps > 0.0 && r < regions_.size(); ++r) {
     Region& region = regions_[r];
-    if (p.volume_control_steps == 0.0 || !(region.target_volume > 0.0) || !(region.volume > 0.0))
-      continue;
+    if (!(region.target_volume > 0.0) || !(region.volume > 0.0)) continue;
     const double error = (region.volume - region.target_volume) / region.target_volume;
     const double radius =
         dim == 2 ? std::sqrt(region.volume / M_PI) : std::cbrt(3.0 * region.volume / (4.0 * M_PI));

@@ -200,9 +200,9 @@ PressureProjection::PressureProjection(const Grid& grid,
   // 3D: geometric multigrid on the DMDA levels (Galerkin coarse operators, Richardson/SOR
   // smoothing: set_from_options) with BoomerAMG on the coarsest level, the fastest choice at
   // 64^3 and 128^3, density ratio 1000, on 2 ranks here and on 16 (set-up 0.31 s against
-  // 4.2 s for BoomerAMG at 128^3, same solve time). 2D: BoomerAMG alone, 5 to 9 times faster than PCMG from 128^2
-  // to 1024^2, where the Q0 transfers let PCMG's iterations grow from 25 to 70.
-  // (mlsls-bench pressure; the table is in README.md.) Each stays one option away:
+  // 4.2 s for BoomerAMG at 128^3, same solve time). 2D: BoomerAMG alone, 5 to 9 times faster
+  // than PCMG from 128^2 to 1024^2, where the Q0 transfers let PCMG's iterations grow from 25
+  // to 70. (mlsls-bench pressure; the table is in README.md.) Each stays one option away:
   // -pressure_pc_type hypre|mg|gamg.
   const PetscInt levels = dim == 3 ? multigrid_levels(pressure_dm_) : 1;
   if (levels > 1) {
@@ -422,9 +422,14 @@ PressureSolveStats PressureProjection::project(double dt, Vec face_velocity, Vec
   // the solve diverged before its first iteration. Costs one product with the matrix.
   Vec residual = nullptr;
   MLSLS_CALL(VecDuplicate(rhs_, &residual));
-  MLSLS_CALL(MatMult(operator_, pressure, residual));
-  MLSLS_CALL(VecAYPX(residual, -1.0, rhs_));
-  MLSLS_CALL(VecNorm(residual, NORM_2, &stats.initial_residual_norm));
+  auto residual_norm = [&]() {  // ||b - A p||_2, true, not CG's recurrence
+    PetscReal norm = 0.0;
+    MLSLS_CALL(MatMult(operator_, pressure, residual));
+    MLSLS_CALL(VecAYPX(residual, -1.0, rhs_));
+    MLSLS_CALL(VecNorm(residual, NORM_2, &norm));
+    return norm;
+  };
+  stats.initial_residual_norm = residual_norm();
   if (stats.initial_residual_norm > stats.rhs_norm) {
     MLSLS_CALL(VecSet(pressure, 0.0));
     stats.initial_residual_norm = stats.rhs_norm;
@@ -434,8 +439,7 @@ PressureSolveStats PressureProjection::project(double dt, Vec face_velocity, Vec
   KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
   MLSLS_CALL(KSPGetConvergedReason(ksp_, &reason));
   MLSLS_CALL(KSPGetIterationNumber(ksp_, &stats.iterations));
-  PetscReal last_residual = 0.0;
-  MLSLS_CALL(KSPGetResidualNorm(ksp_, &last_residual));
+  if (constants_) MLSLS_CALL(MatNullSpaceRemove(constants_, pressure));  // zero mean
   if (reason == KSP_DIVERGED_INDEFINITE_PC) {
     // CG stops when (r, B r) turns negative. Where the residual has reached the round-off
     // floor of the preconditioner, that is round-off, not an indefinite B, and the pressure
@@ -446,18 +450,16 @@ PressureSolveStats PressureProjection::project(double dt, Vec face_velocity, Vec
     // step 1: 2e-2 ||b|| after 7 iterations) and stays an error.
     PetscReal rtol = 0.0;
     MLSLS_CALL(KSPGetTolerances(ksp_, &rtol, nullptr, nullptr, nullptr));
-    if (constants_) MLSLS_CALL(MatNullSpaceRemove(constants_, pressure));
-    PetscReal true_residual = 0.0;
-    MLSLS_CALL(MatMult(operator_, pressure, residual));
-    MLSLS_CALL(VecAYPX(residual, -1.0, rhs_));
-    MLSLS_CALL(VecNorm(residual, NORM_2, &true_residual));
-    if (true_residual <= 100.0 * rtol * stats.rhs_norm) {
+    stats.residual_norm = residual_norm();
+    if (stats.residual_norm <= 100.0 * rtol * stats.rhs_norm) {
       reason = KSP_CONVERGED_ITERATING;  // accepted below
       stats.round_off_stop = true;
     }
   }
   if (reason < 0) {
     VecDestroy(&residual);
+    PetscReal last_residual = 0.0;
+    MLSLS_CALL(KSPGetResidualNorm(ksp_, &last_residual));
     char norms[128];
     std::snprintf(norms, sizeof(norms), " (residual %.3e, right-hand side %.3e)", last_residual,
                   stats.rhs_norm);
@@ -467,10 +469,7 @@ PressureSolveStats PressureProjection::project(double dt, Vec face_velocity, Vec
   if (preconditioner_age_ == 0) fresh_iterations_ = stats.iterations;
   if (stats.iterations > 2 * fresh_iterations_ + 2) preconditioner_stale_ = true;
   ++preconditioner_age_;
-  if (constants_) MLSLS_CALL(MatNullSpaceRemove(constants_, pressure));  // zero mean
-  MLSLS_CALL(MatMult(operator_, pressure, residual));
-  MLSLS_CALL(VecAYPX(residual, -1.0, rhs_));
-  MLSLS_CALL(VecNorm(residual, NORM_2, &stats.residual_norm));
+  if (!stats.round_off_stop) stats.residual_norm = residual_norm();  // else measured above
   MLSLS_CALL(VecDestroy(&residual));
   update_velocity(dt, face_velocity, pressure, face_jump);
   stats.solve_seconds = elapsed_since(start);
