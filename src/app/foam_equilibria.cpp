@@ -13,7 +13,7 @@ namespace mlsls {
 
 namespace {
 
-// Steps to the end time, handing `sample` the interfaces every sample_every steps from
+// Steps to the end time, handing `sample` the simulation every sample_every steps from
 // t_average on.
 template <class Sample>
 void step_and_sample(Simulation& simulation, double end, const FoamTimes& times, Sample sample) {
@@ -21,7 +21,19 @@ void step_and_sample(Simulation& simulation, double end, const FoamTimes& times,
     simulation.step();
     if (simulation.time() < times.average || simulation.step_index() % times.sample_every != 0)
       continue;
-    sample(gather_interfaces(simulation.grid(), simulation.chi(), simulation.particles()));
+    sample(simulation);
+  }
+}
+
+// The films' junction angles of a snapshot: 2D junctions or 3D border samples.
+void add_junctions(Simulation& simulation, SettledFoam& result) {
+  if (simulation.grid().dim() == 2) {
+    const InterfaceSnapshot s =
+        gather_interfaces(simulation.grid(), simulation.chi(), simulation.particles());
+    result.junctions.add(plateau_junctions(s), s.h);
+  } else {
+    result.borders.add(plateau_border_samples(
+        gather_interfaces_3d(simulation.grid(), simulation.chi(), simulation.particles())));
   }
 }
 
@@ -62,9 +74,8 @@ SettledFoam settle_four_bubbles(const CaseParameters& make, const FoamTimes& tim
   Simulation settling(PETSC_COMM_WORLD, p);
   settling.initialize();
   result.h = settling.grid().h();
-  step_and_sample(settling, p.end_time, times, [&](const InterfaceSnapshot& snapshot) {
-    result.junctions.add(plateau_junctions(snapshot), snapshot.h);
-  });
+  step_and_sample(settling, p.end_time, times,
+                  [&](Simulation& simulation) { add_junctions(simulation, result); });
   result.worst_volume_drift = worst_volume_drift(settling);
   result.steps = settling.step_index();
   result.seconds = MPI_Wtime() - start;
@@ -80,16 +91,32 @@ SettledFoam settle_double_bubble(const CaseParameters& make, const FoamTimes& ti
   Simulation simulation(PETSC_COMM_WORLD, p);
   simulation.initialize();
   result.h = simulation.grid().h();
-  step_and_sample(simulation, p.end_time, times, [&](const InterfaceSnapshot& snapshot) {
-    const std::vector<Junction> rim = plateau_junctions(snapshot);
-    result.junctions.add(rim, snapshot.h);
-    const double k1 = fit_film_circle(snapshot, 0, 1, rim).curvature;
-    const double k2 = fit_film_circle(snapshot, 0, 2, rim).curvature;
-    result.kappa[0] += std::min(k1, k2);  // the bigger bubble's arc is the flatter one
+  int samples = 0;
+  step_and_sample(simulation, p.end_time, times, [&](Simulation& simulation) {
+    double k1 = 0.0, k2 = 0.0, k3 = 0.0;  // the outer films of bubbles 1 and 2, the wall
+    if (simulation.grid().dim() == 2) {
+      const InterfaceSnapshot s =
+          gather_interfaces(simulation.grid(), simulation.chi(), simulation.particles());
+      const std::vector<Junction> rim = plateau_junctions(s);
+      result.junctions.add(rim, s.h);
+      k1 = fit_film_circle(s, 0, 1, rim).curvature;
+      k2 = fit_film_circle(s, 0, 2, rim).curvature;
+      k3 = fit_film_circle(s, 1, 2, rim).curvature;
+    } else {
+      const InterfaceSnapshot3D s =
+          gather_interfaces_3d(simulation.grid(), simulation.chi(), simulation.particles());
+      result.borders.add(plateau_border_samples(s));
+      const std::vector<BorderCorner> corners = border_corners(s);
+      k1 = fit_film_sphere(s, 0, 1, corners).curvature;
+      k2 = fit_film_sphere(s, 0, 2, corners).curvature;
+      k3 = fit_film_sphere(s, 1, 2, corners).curvature;
+    }
+    result.kappa[0] += std::min(k1, k2);  // the bigger bubble's film is the flatter one
     result.kappa[1] += std::max(k1, k2);
-    result.kappa[2] += fit_film_circle(snapshot, 1, 2, rim).curvature;
+    result.kappa[2] += k3;
+    ++samples;
   });
-  for (double& k : result.kappa) k /= std::max(1, result.junctions.samples());
+  for (double& k : result.kappa) k /= std::max(1, samples);
   result.worst_volume_drift = worst_volume_drift(simulation);
   result.steps = simulation.step_index();
   result.seconds = MPI_Wtime() - start;

@@ -32,13 +32,17 @@ struct Result {
 Result run_case(const std::string& which, long n, const FoamBenchOptions& options, int ranks,
                 std::FILE* out) {
   std::ostringstream base;
+  const bool three_d = options.dim == 3;
   if (which == "plateau")
-    base << "-options_file " << options.inputs << "/four_bubbles_2d.opts -flow";
+    base << "-options_file " << options.inputs << "/four_bubbles_" << options.dim << "d.opts -flow"
+         << " -grid_cells " << n;
   else
-    base << "-options_file " << options.inputs << "/validation/double_bubble_2d.opts"
-         << " -scene_double_bubble " << (which == "double_unequal" ? "0.2,0.1" : "0.15,0.15");
-  base << " -grid_cells " << n << " -output_every 0 -output_dir " << options.output_dir << "/"
-       << which << "_" << n << " ";
+    base << "-options_file " << options.inputs << "/validation/double_bubble_" << options.dim
+         << "d.opts -scene_double_bubble " << (which == "double_unequal" ? "0.2,0.1" : "0.15,0.15")
+         // 3D: the input file's box, 0.75 x 0.5 x 0.5 m, at h = 1/n.
+         << " -grid_cells " << (three_d ? std::to_string(3 * n / 4) + "," + std::to_string(n / 2) + "," + std::to_string(n / 2) : std::to_string(n));
+  base << " -output_every 0 -output_dir " << options.output_dir << "/" << which << "_"
+       << options.dim << "d_" << n << " " << options.case_options << " ";
   const CaseParameters make = [&](const std::string& extra) {
     ScopedOptions scope(base.str() + extra);
     Parameters p;
@@ -54,7 +58,7 @@ Result run_case(const std::string& which, long n, const FoamBenchOptions& option
   r.n = n;
   r.steps = foam.steps;
   r.seconds = foam.seconds;
-  r.angle_error = foam.junctions.worst_error();
+  r.angle_error = three_d ? foam.borders.worst_error() : foam.junctions.worst_error();
   r.volume_drift = foam.worst_volume_drift;
   if (which != "plateau") {
     r.kappa = foam.kappa;
@@ -64,15 +68,16 @@ Result run_case(const std::string& which, long n, const FoamBenchOptions& option
   std::ostringstream line;
   line << "{\"case\":\"foam_" << which << "\",\"h\":" << number(foam.h) << ",\"cells\":" << n
        << ",\"ranks\":" << ranks << ",\"steps\":" << r.steps
-       << ",\"junctions\":" << foam.junctions.entries().size()
-       << ",\"samples\":" << foam.junctions.samples()
+       << ",\"dim\":" << options.dim << ",\"junctions\":"
+       << (three_d ? foam.borders.entries().size() : foam.junctions.entries().size())
+       << ",\"samples\":" << (three_d ? foam.borders.snapshots() : foam.junctions.samples())
        << ",\"worst_angle_error\":" << number(r.angle_error) << ",\"angles\":[";
-  bool first = true;
+  std::vector<double> angles;  // each junction's (3D: border's) mean angles
   for (const JunctionAverage::Entry& e : foam.junctions.entries())
-    for (int k = 0; k < 3; ++k) {
-      line << (first ? "" : ",") << number(e.mean_angle(k));
-      first = false;
-    }
+    for (int k = 0; k < 3; ++k) angles.push_back(e.mean_angle(k));
+  for (const auto& [regions, e] : foam.borders.entries())
+    for (int k = 0; k < 3; ++k) angles.push_back(e.mean_angle(k));
+  for (size_t a = 0; a < angles.size(); ++a) line << (a ? "," : "") << number(angles[a]);
   line << "],\"kappa\":[" << number(r.kappa[0]) << "," << number(r.kappa[1]) << ","
        << number(r.kappa[2]) << "],\"wall_error\":" << number(r.wall_error)
        << ",\"volume_drift\":" << number(r.volume_drift)
@@ -94,7 +99,11 @@ bool parse_foam_bench_args(int argc, const char* const* argv, FoamBenchOptions& 
         ok &= c == "plateau" || c == "double_unequal" || c == "double_equal";
     } else if (key == "resolutions") {
       ok = parse_list(value, options.resolutions);
-      for (long n : options.resolutions) ok &= n >= 16;
+      for (long n : options.resolutions) ok &= n >= 16 && n % 4 == 0;
+    } else if (key == "dim") {
+      ok = parse_value(value, options.dim) && (options.dim == 2 || options.dim == 3);
+    } else if (key == "case_options") {
+      options.case_options = value;
     } else {
       return parse_shared_key(key, value, options.inputs, options.output_dir, options.table, ok);
     }

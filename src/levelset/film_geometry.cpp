@@ -119,13 +119,9 @@ bool film_tangent(const std::vector<Point>& film, const Point& centre, double r_
 
 }  // namespace
 
-InterfaceSnapshot gather_interfaces(const Grid& grid, Vec chi, const Particles& particles) {
-  if (grid.dim() != 2) throw InputError("film geometry: junction angles are measured in 2D only");
-  InterfaceSnapshot s;
-  s.h = grid.h();
-  s.lower = {grid.lower()[0], grid.lower()[1]};
-  s.cells = {grid.cells()[0], grid.cells()[1]};
-
+void gather_chi_and_particles(const Grid& grid, Vec chi, const Particles& particles,
+                              std::vector<int>& chi_natural, std::vector<std::array<double, 3>>& points,
+                              std::vector<int>& regions) {
   // chi in natural order on every rank.
   DM dm = grid.cell_dm();
   Vec natural = nullptr, all = nullptr;
@@ -140,31 +136,46 @@ InterfaceSnapshot gather_interfaces(const Grid& grid, Vec chi, const Particles& 
   PetscInt n = 0;
   MLSLS_CALL(VecGetSize(all, &n));
   MLSLS_CALL(VecGetArrayRead(all, &values));
-  s.chi.resize(static_cast<size_t>(n));
-  for (PetscInt c = 0; c < n; ++c) s.chi[c] = static_cast<int>(std::lround(values[c]));
+  chi_natural.resize(static_cast<size_t>(n));
+  for (PetscInt c = 0; c < n; ++c) chi_natural[c] = static_cast<int>(std::lround(values[c]));
   MLSLS_CALL(VecRestoreArrayRead(all, &values));
   MLSLS_CALL(VecScatterDestroy(&scatter));
   MLSLS_CALL(VecDestroy(&all));
   MLSLS_CALL(VecDestroy(&natural));
 
-  // Owned particles, as (region, id, x, y) rows sorted by (region, id).
+  // Owned particles, as (region, id, x, y, z) rows sorted by (region, id).
+  constexpr size_t kRow = 5;
   std::vector<double> mine;
   for (size_t p = 0; p < particles.owned; ++p) {
     mine.push_back(particles.region[p]);
     mine.push_back(static_cast<double>(particles.id[p]));
-    mine.push_back(particles.position[0][p]);
-    mine.push_back(particles.position[1][p]);
+    for (int a = 0; a < 3; ++a)
+      mine.push_back(a < grid.dim() ? particles.position[a][p] : 0.0);
   }
   const std::vector<double> rows = all_gather(grid.comm(), mine, MPI_DOUBLE);
-  std::vector<size_t> order(rows.size() / 4);
+  std::vector<size_t> order(rows.size() / kRow);
   std::iota(order.begin(), order.end(), size_t{0});
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    return std::make_pair(rows[4 * a], rows[4 * a + 1]) < std::make_pair(rows[4 * b], rows[4 * b + 1]);
+    return std::make_pair(rows[kRow * a], rows[kRow * a + 1]) <
+           std::make_pair(rows[kRow * b], rows[kRow * b + 1]);
   });
+  points.clear();
+  regions.clear();
   for (size_t p : order) {
-    s.region.push_back(static_cast<int>(rows[4 * p]));
-    s.point.push_back({rows[4 * p + 2], rows[4 * p + 3]});
+    regions.push_back(static_cast<int>(rows[kRow * p]));
+    points.push_back({rows[kRow * p + 2], rows[kRow * p + 3], rows[kRow * p + 4]});
   }
+}
+
+InterfaceSnapshot gather_interfaces(const Grid& grid, Vec chi, const Particles& particles) {
+  if (grid.dim() != 2) throw InputError("film geometry: gather_interfaces is 2D (3D: gather_interfaces_3d)");
+  InterfaceSnapshot s;
+  s.h = grid.h();
+  s.lower = {grid.lower()[0], grid.lower()[1]};
+  s.cells = {grid.cells()[0], grid.cells()[1]};
+  std::vector<std::array<double, 3>> points;
+  gather_chi_and_particles(grid, chi, particles, s.chi, points, s.region);
+  for (const auto& x : points) s.point.push_back({x[0], x[1]});
   return s;
 }
 
@@ -178,7 +189,6 @@ std::vector<Point> film_points(const InterfaceSnapshot& s, int a, int b) {
 }
 
 std::vector<Junction> plateau_junctions(const InterfaceSnapshot& s) {
-  constexpr double kInner = 3.0, kOuter = 8.0;  // fit window, cells from the junction
   const PetscInt nx = s.cells[0], ny = s.cells[1];
   // 2x2 blocks of three regions: their shared corner and their regions.
   std::vector<std::pair<Point, std::array<int, 3>>> blocks;
@@ -218,40 +228,43 @@ std::vector<Junction> plateau_junctions(const InterfaceSnapshot& s) {
     }
     centre = {centre[0] / members, centre[1] / members};
     const std::array<int, 3>& r = blocks[a].second;
-    const std::array<std::pair<int, int>, 3> pairs = {
-        std::make_pair(r[0], r[1]), std::make_pair(r[1], r[2]), std::make_pair(r[0], r[2])};
-    std::array<Point, 3> direction, passing;
-    bool fitted = true;
-    for (int pass = 0; pass < 3 && fitted; ++pass) {
-      for (int f = 0; f < 3 && fitted; ++f)
-        fitted = film_tangent(film(pairs[f].first, pairs[f].second), centre, kInner * s.h,
-                              kOuter * s.h, direction[f], passing[f]);
-      if (!fitted) break;
-      // The point nearest the three tangent lines: sum (I - t t^T)(x - p) = 0.
-      Eigen::Matrix2d m = Eigen::Matrix2d::Zero();
-      Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
-      for (int f = 0; f < 3; ++f) {
-        const Eigen::Vector2d t(direction[f][0], direction[f][1]);
-        const Eigen::Matrix2d projector = Eigen::Matrix2d::Identity() - t * t.transpose();
-        m += projector;
-        rhs += projector * Eigen::Vector2d(passing[f][0], passing[f][1]);
-      }
-      const Eigen::Vector2d x = m.ldlt().solve(rhs);
-      centre = {x[0], x[1]};
-    }
-    if (!fitted) continue;
     Junction junction{centre, r, {0.0, 0.0, 0.0}};
-    for (int k = 0; k < 3; ++k) {
-      std::vector<int> own;  // the two films that bound region r[k]
-      for (int f = 0; f < 3; ++f)
-        if (pairs[f].first == r[k] || pairs[f].second == r[k]) own.push_back(f);
-      const double c = direction[own[0]][0] * direction[own[1]][0] +
-                       direction[own[0]][1] * direction[own[1]][1];
-      junction.angle_degrees[k] = std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / M_PI;
-    }
+    if (!films_meet({&film(r[0], r[1]), &film(r[1], r[2]), &film(r[0], r[2])}, s.h,
+                    junction.point, junction.angle_degrees))
+      continue;
     junctions.push_back(junction);
   }
   return junctions;
+}
+
+bool films_meet(const std::array<const std::vector<Point>*, 3>& films, double h, Point& centre,
+                std::array<double, 3>& angle_degrees) {
+  constexpr double kInner = 3.0, kOuter = 8.0;  // fit window, cells from the junction
+  std::array<Point, 3> direction, passing;
+  for (int pass = 0; pass < 3; ++pass) {
+    for (int f = 0; f < 3; ++f)
+      if (!film_tangent(*films[f], centre, kInner * h, kOuter * h, direction[f], passing[f]))
+        return false;
+    // The point nearest the three tangent lines: sum (I - t t^T)(x - p) = 0.
+    Eigen::Matrix2d m = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+    for (int f = 0; f < 3; ++f) {
+      const Eigen::Vector2d t(direction[f][0], direction[f][1]);
+      const Eigen::Matrix2d projector = Eigen::Matrix2d::Identity() - t * t.transpose();
+      m += projector;
+      rhs += projector * Eigen::Vector2d(passing[f][0], passing[f][1]);
+    }
+    const Eigen::Vector2d x = m.ldlt().solve(rhs);
+    centre = {x[0], x[1]};
+  }
+  // Region k of (r0, r1, r2) lies between films {0, 2}, {0, 1}, {1, 2}.
+  constexpr int kOwn[3][2] = {{0, 2}, {0, 1}, {1, 2}};
+  for (int k = 0; k < 3; ++k) {
+    const Point& u = direction[kOwn[k][0]];
+    const Point& v = direction[kOwn[k][1]];
+    angle_degrees[k] = std::acos(std::clamp(u[0] * v[0] + u[1] * v[1], -1.0, 1.0)) * 180.0 / M_PI;
+  }
+  return true;
 }
 
 CircleFit fit_circle(const std::vector<Point>& points) {

@@ -17,6 +17,7 @@
 
 #include "mlsls/core/parameters.hpp"
 #include "mlsls/levelset/film_geometry.hpp"
+#include "mlsls/levelset/film_geometry_3d.hpp"
 
 namespace mlsls {
 
@@ -32,9 +33,10 @@ struct FoamTimes {
 };
 
 struct SettledFoam {
-  JunctionAverage junctions;
+  JunctionAverage junctions;  // 2D
+  BorderAverage borders;      // 3D: the Plateau borders' dihedral angles
   // Double bubble: mean curvatures of the bigger bubble's outer arc, the smaller one's, and
-  // the wall, 1/m, each from a circle through its film 3 h clear of the rim.
+  // the wall, 1/m, each from a circle (3D: a sphere) through its film 3 h clear of the rim.
   std::array<double, 3> kappa = {0.0, 0.0, 0.0};
   double worst_volume_drift = 0.0;  // largest |volume / target - 1| over the bubbles at the end
   long steps = 0;                   // of the whole run, both legs
@@ -42,7 +44,7 @@ struct SettledFoam {
   double h = 0.0;
 };
 
-// Collective. The checkpoint of the inviscid leg goes to the output directory of `make("")`.
+// Collective, 2D or 3D. The checkpoint of the inviscid leg goes to the output directory of `make("")`.
 SettledFoam settle_four_bubbles(const CaseParameters& make, const FoamTimes& times);
 SettledFoam settle_double_bubble(const CaseParameters& make, const FoamTimes& times);
 

@@ -30,7 +30,13 @@ struct InterfaceSnapshot {
   std::vector<int> region;                   // particle regions
 };
 
-// Collective; 2D grids only (InputError otherwise).
+// Collective, any dimension: chi in natural cell order and the owned particles of every rank
+// sorted by (region, id), on every rank (z = 0 in 2D).
+void gather_chi_and_particles(const Grid& grid, Vec chi, const Particles& particles,
+                              std::vector<int>& chi_natural, std::vector<std::array<double, 3>>& points,
+                              std::vector<int>& regions);
+
+// Collective; 2D grids only (InputError otherwise; 3D: film_geometry_3d.hpp).
 InterfaceSnapshot gather_interfaces(const Grid& grid, Vec chi, const Particles& particles);
 
 // The particles of region a within h/2 of a particle of region b.
@@ -41,6 +47,16 @@ struct Junction {
   std::array<int, 3> regions;           // ascending
   std::array<double, 3> angle_degrees;  // the angle each of `regions` makes there
 };
+
+// Where three films (both sides' points) meet near `centre` in a plane: films[0] lies between
+// regions r0 and r1, films[1] between r1 and r2, films[2] between r0 and r2. Each film's
+// direction comes from a circle fitted to its points between 3 h and 8 h from the centre; the
+// centre moves to the point nearest the three tangent lines, and the fits are redone twice.
+// angle_degrees[k] is the angle region r_k makes there. False when a film has under 6
+// points in its window. (A 3D Plateau border's films, projected on the plane across it, meet
+// so too.)
+bool films_meet(const std::array<const std::vector<std::array<double, 2>>*, 3>& films, double h,
+                std::array<double, 2>& centre, std::array<double, 3>& angle_degrees);
 
 // Every junction whose three films hold enough particles to fit (6 between 3 h and 8 h).
 std::vector<Junction> plateau_junctions(const InterfaceSnapshot& snapshot);
