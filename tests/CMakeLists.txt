@@ -73,3 +73,6 @@ target_compile_definitions(test_rising_bubble PRIVATE MLSLS_SOURCE_DIR="${CMAKE_
 mlsls_add_mpi_test(test_foam SOURCES validation/test_foam.cpp RANKS 1 2)
 target_compile_definitions(test_foam PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_tests_properties(test_foam.np1 test_foam.np2 PROPERTIES TIMEOUT 1800)
+mlsls_add_mpi_test(test_foam_3d SOURCES validation/test_foam_3d.cpp RANKS 1 2)
+target_compile_definitions(test_foam_3d PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_tests_properties(test_foam_3d.np1 test_foam_3d.np2 PROPERTIES TIMEOUT 2400)

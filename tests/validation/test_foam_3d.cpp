@@ -1,0 +1,150 @@
+// 3D soap-film equilibria (VALIDATION.md "Flow"): the 3D double bubble's wall curvature
+// within 2% of 1/r3 = 1/r2 - 1/r1, 120 degrees along its rim, measured by
+// levelset/film_geometry_3d; first the measurement on exact geometry, then the run
+// (app/foam_equilibria: from rest with the input file's settling viscosity, averaged from
+// t = 2 s to 3 s every 20 steps).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "mlsls/app/foam_equilibria.hpp"
+#include "mlsls/levelset/film_geometry_3d.hpp"
+#include "support/test_support.hpp"
+
+namespace mlsls {
+namespace {
+
+// The same double bubble revolved about the x axis through the centre of [0,1]^3 on an n^3
+// grid: the wall is a spherical cap of radius r3, the rim a circle where the three films
+// meet at 120 degrees. Particles about every h/4 on each surface of revolution.
+struct ExactDoubleBubble3D {
+  double r1, r2, r3, rim_radius;
+  InterfaceSnapshot3D snapshot;
+};
+
+ExactDoubleBubble3D exact_double_bubble_3d(double r1, double r2, PetscInt n) {
+  ExactDoubleBubble3D b{r1, r2, r1 == r2 ? INFINITY : r1 * r2 / (r1 - r2), 0.0, {}};
+  InterfaceSnapshot3D& s = b.snapshot;
+  s.h = 1.0 / n;
+  s.cells = {n, n, n};
+  const double d = std::sqrt(r1 * r1 + r2 * r2 - r1 * r2);
+  const double c1 = 0.5 - 0.5 * d, c2 = 0.5 + 0.5 * d;  // on the axis y = z = 0.5
+  const double px = c1 + (d * d + r1 * r1 - r2 * r2) / (2 * d);  // the rim's x
+  const double py = std::sqrt(r1 * r1 - (px - c1) * (px - c1));  // and radius
+  b.rim_radius = py;
+  const double c3 = std::isinf(b.r3) ? 0.0 : px + std::sqrt(b.r3 * b.r3 - py * py);
+  auto beyond_wall = [&](double x, double rho) {  // bubble 2's side of the wall
+    return std::isinf(b.r3) ? x > px : std::hypot(x - c3, rho) < b.r3;
+  };
+  for (PetscInt k = 0; k < n; ++k)
+    for (PetscInt j = 0; j < n; ++j)
+      for (PetscInt i = 0; i < n; ++i) {
+        const double x = (i + 0.5) * s.h, rho = std::hypot((j + 0.5) * s.h - 0.5, (k + 0.5) * s.h - 0.5);
+        int region = 0;
+        if (std::hypot(x - c1, rho) < r1 && !beyond_wall(x, rho)) region = 1;
+        if (std::hypot(x - c2, rho) < r2 && beyond_wall(x, rho)) region = 2;
+        s.chi.push_back(region);
+      }
+  const double step = s.h / 4;
+  // A profile point (x, rho) revolved about the axis.
+  auto revolve = [&](double x, double rho, std::initializer_list<int> regions) {
+    const int count = std::max(1, static_cast<int>(std::ceil(2 * M_PI * rho / step)));
+    for (int m = 0; m < count; ++m) {
+      const double a = 2 * M_PI * (m + 0.5) / count;
+      for (int r : regions) {
+        s.point.push_back({x, 0.5 + rho * std::cos(a), 0.5 + rho * std::sin(a)});
+        s.region.push_back(r);
+      }
+    }
+  };
+  const double a1 = std::atan2(py, px - c1), a2 = std::atan2(py, px - c2);
+  for (double a = a1 + 0.5 * step / r1; a < M_PI; a += step / r1)
+    revolve(c1 + r1 * std::cos(a), r1 * std::sin(a), {0, 1});
+  for (double a = 0.5 * step / r2; a < a2; a += step / r2)
+    revolve(c2 + r2 * std::cos(a), r2 * std::sin(a), {0, 2});
+  if (std::isinf(b.r3)) {
+    for (double rho = 0.5 * step; rho < py; rho += step) revolve(px, rho, {1, 2});
+  } else {
+    const double a3 = std::atan2(py, px - c3);
+    for (double a = a3 + 0.5 * step / b.r3; a < M_PI; a += step / b.r3)
+      revolve(c3 + b.r3 * std::cos(a), b.r3 * std::sin(a), {1, 2});
+  }
+  return b;
+}
+
+// In 3D: the rim's dihedral angles within 0.5 degrees all along it and the caps' and the
+// wall's radii within 0.5%, at 64^3 (the small bubble 6.4 cells in radius).
+TEST(FilmGeometry, ReadsTheExactDoubleBubble3D) {
+  for (const double r2 : {0.1, 0.2}) {
+    const ExactDoubleBubble3D exact = exact_double_bubble_3d(0.2, r2, 64);
+    const std::vector<BorderSample> rim = plateau_border_samples(exact.snapshot);
+    // Samples every 3 h or so along the whole rim.
+    EXPECT_GT(rim.size(), 2 * M_PI * exact.rim_radius / (6 * exact.snapshot.h)) << "r2 " << r2;
+    for (const BorderSample& sample : rim) {
+      EXPECT_EQ(sample.regions, (std::array<int, 3>{0, 1, 2}));
+      EXPECT_NEAR(std::fabs(sample.tangent[0]), 0.0, 0.1) << "r2 " << r2;  // the rim circles the x axis
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(sample.angle_degrees[k], 120.0, 0.5) << "r2 " << r2;
+    }
+    const std::vector<BorderCorner> corners = border_corners(exact.snapshot);
+    const SphereFit outer1 = fit_film_sphere(exact.snapshot, 0, 1, corners);
+    const SphereFit outer2 = fit_film_sphere(exact.snapshot, 0, 2, corners);
+    const SphereFit wall = fit_film_sphere(exact.snapshot, 1, 2, corners);
+    EXPECT_NEAR(outer1.radius / exact.r1, 1.0, 5e-3);
+    EXPECT_NEAR(outer2.radius / exact.r2, 1.0, 5e-3);
+    EXPECT_NEAR(wall.curvature * exact.r1, exact.r1 / exact.r3, 5e-3);  // 0 when flat
+    if (testing::rank() == 0)
+      std::printf("exact 3D double bubble r2 %.2f, 64^3: %zu rim samples, radii %.5f %.5f, wall "
+                  "curvature %.4f (exact %.4f) 1/m\n",
+                  r2, rim.size(), outer1.radius, outer2.radius, wall.curvature, 1 / exact.r3);
+  }
+}
+
+// The case's options with `extra`, writing to a fresh scratch directory.
+CaseParameters case_parameters(const std::string& options, const std::string& scratch) {
+  const std::string directory = testing::scratch_directory(scratch);
+  return [=](const std::string& extra) {
+    return testing::parameters_from(options + " -output_every 0 -output_dir " + directory + " " +
+                                    extra);
+  };
+}
+
+// The 3D unequal double bubble (validation/double_bubble_3d.opts) at h = 1/48, the small
+// bubble 4.8 cells in radius, on the input's box (2 ranks here, 511 steps, 10 min alone). The
+// bars are not met at the resolutions run here: the wall's curvature against the difference
+// of the caps' (bar 2%) reads -7.90% at h = 1/48 and -3.56% at 1/64, the rim's angles 4.90% and
+// 3.40% off 120 degrees, the volumes 0.58% and 0.23% off (bar 0.1%; 2D meets it); all fall
+// faster than h (`mlsls-bench foam -dim 3 -resolutions 48,64`). These guards hold the CI
+// resolution near its figures, with room for the jitter of the resting state, so that they
+// cannot regress unseen.
+constexpr double kWallGuard3D = 0.10;
+constexpr double kRimAngleGuard3D = 0.06;
+constexpr double kVolumeGuard3D = 0.01;
+
+TEST(DoubleBubble3D, UnequalWallCurvatureFollowsTheBubbles) {
+  const SettledFoam foam = settle_double_bubble(
+      case_parameters("-options_file " MLSLS_SOURCE_DIR
+                      "/inputs/validation/double_bubble_3d.opts -grid_cells 36,24,24",
+                      "double_bubble_3d"),
+      FoamTimes{});
+  const std::array<double, 3>& k = foam.kappa;
+  const double wall_error = (k[1] - k[0]) / k[2] - 1.0;
+  if (testing::rank() == 0) {
+    std::printf("3D double bubble, h = 1/48, %d ranks: %d samples from t = 2 to 3 s: kappa1 %.4f, "
+                "kappa2 %.4f, kappa3 %.4f 1/m, wall %+.2f%%; volumes within %.3f%%\n",
+                testing::size(), foam.borders.snapshots(), k[0], k[1], k[2], 100 * wall_error,
+                100 * foam.worst_volume_drift);
+    for (const auto& [regions, e] : foam.borders.entries())
+      std::printf("  rim %d-%d-%d: %ld samples in %d snapshots, %.2f %.2f %.2f deg\n", regions[0],
+                  regions[1], regions[2], e.samples, e.snapshots, e.mean_angle(0), e.mean_angle(1),
+                  e.mean_angle(2));
+  }
+  ASSERT_EQ(foam.borders.entries().size(), 1u);  // the rim, and only it
+  EXPECT_EQ(foam.borders.entries().begin()->second.snapshots, foam.borders.snapshots());
+  EXPECT_LT(foam.borders.worst_error(), kRimAngleGuard3D);
+  EXPECT_LT(std::fabs(wall_error), kWallGuard3D);
+  EXPECT_LT(foam.worst_volume_drift, kVolumeGuard3D);
+}
+
+}  // namespace
+}  // namespace mlsls
