@@ -101,7 +101,8 @@ void Simulation::solve_flow() {
         resolvable_curvature(static_cast<int>(p.dim), p.curvature_min_radius, grid_->h());
     const SurfaceTensionStats jumps =
         surface_tension_jumps(*grid_, curvature_fit, with_halo, regions_, chi_, phi_,
-                              p.surface_tension, max_curvature, face_jump_);
+                              p.surface_tension, max_curvature, face_jump_,
+                              p.curvature_remove_fit_bias);
     if (monitor_tracking_)
       PetscPrintf(comm_,
                   "  surface tension: faces %lld  one_sided %lld  no_curvature %lld  "

@@ -271,6 +271,13 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
                                "projection (0: one field for all phases)",
                                nullptr, extension, &extension, nullptr));
     p.velocity_extension = extension == PETSC_TRUE;
+    PetscBool unbiased = p.curvature_remove_fit_bias ? PETSC_TRUE : PETSC_FALSE;
+    PetscCall(PetscOptionsBool("-curvature_remove_fit_bias",
+                               "Remove the quadratic MLS fit's own curvature bias, "
+                               "kappa_fit = kappa (1 + b (kappa r / (dim - 1))^2), from the "
+                               "surface-tension curvature (0: the fit as read)",
+                               nullptr, unbiased, &unbiased, nullptr));
+    p.curvature_remove_fit_bias = unbiased == PETSC_TRUE;
   }
   PetscCall(PetscOptionsReal(
       "-vortex_period",

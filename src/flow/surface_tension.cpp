@@ -21,7 +21,7 @@ double interface_count(Phase a, Phase b) {
 template <int Dim>
 SurfaceTensionStats jumps(const Grid& grid, const RegionSurfaces& surfaces,
                           const RegionTable& regions, Vec chi, Vec phi, double gamma,
-                          double max_curvature, Vec face_jump) {
+                          double max_curvature, Vec face_jump, bool remove_fit_bias) {
   SurfaceTensionStats stats;
   LocalCopy local_phi(grid.cell_dm(), phi), local_chi(grid.cell_dm(), chi);
   const ArrayBox cells = ghosted_box(grid.cell_dm(), Dim);
@@ -35,7 +35,9 @@ SurfaceTensionStats jumps(const Grid& grid, const RegionSurfaces& surfaces,
     for (int d = 0; d < Dim; ++d) point[d] = x[d];
     const mls::SurfaceSample<Dim> sample = surfaces.query<Dim>(static_cast<int>(region), point);
     if (!mls::has_surface_geometry(sample.status)) return false;
-    *kappa = sample.curvature;
+    *kappa = remove_fit_bias
+                 ? without_quadratic_fit_bias(Dim, sample.curvature, surfaces.params().fit_radius)
+                 : sample.curvature;
     return true;
   };
   PetscScalar* jump = nullptr;
@@ -104,12 +106,13 @@ SurfaceTensionStats jumps(const Grid& grid, const RegionSurfaces& surfaces,
 SurfaceTensionStats surface_tension_jumps(const Grid& grid, const TrackingParameters& tracking,
                                           const Particles& particles, const RegionTable& regions,
                                           Vec chi, Vec phi, double surface_tension,
-                                          double max_curvature, Vec face_jump) {
+                                          double max_curvature, Vec face_jump,
+                                          bool remove_fit_bias) {
   const RegionSurfaces surfaces(grid, tracking, particles, static_cast<int>(regions.size()));
   return grid.dim() == 2 ? jumps<2>(grid, surfaces, regions, chi, phi, surface_tension,
-                                    max_curvature, face_jump)
+                                    max_curvature, face_jump, remove_fit_bias)
                          : jumps<3>(grid, surfaces, regions, chi, phi, surface_tension,
-                                    max_curvature, face_jump);
+                                    max_curvature, face_jump, remove_fit_bias);
 }
 
 }  // namespace mlsls

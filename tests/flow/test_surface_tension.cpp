@@ -201,5 +201,48 @@ TEST(SurfaceTension, CurvatureFitsOfASphereHaveRoomForCrowdedParticles3D) {
   MLSLS_CALL(VecDestroy(&jump));
 }
 
+// The quadratic fit's own bias on a circle or sphere, kappa_fit = kappa (1 + b (kappa r /
+// (dim - 1))^2) (b = 0.0901 in 2D, 0.1140 in 3D: the Wendland kernel's moments), read at
+// r = 3 h on a drop of radius 4.8 h (D/h 9.6): exact circles and spheres read 1.036 and 1.046
+// there, and the seeded drop's faces 1.041 and 1.055 (mean |kappa| R / (dim - 1)). With the
+// bias taken off (-curvature_remove_fit_bias) they read 1.0055 and 1.0092: the rest is the
+// seeded particles' own, so the test asks for 1 within 1% and at most a quarter of the
+// excess left.
+TEST(SurfaceTension, FitBiasOfACircleAndASphereComesOff) {
+  for (const int dim : {2, 3}) {
+    const double radius = 0.15, gamma = 1.0;
+    const std::string centre = dim == 2 ? "0.5,0.5" : "0.5,0.5,0.5";
+    const Parameters p = testing::parameters_from(
+        "-dim " + std::to_string(dim) + " -grid_cells 32 -scene primitives -scene_spheres " +
+        centre + ",0.15 -scene_sphere_phase liquid -scene_ambient_phase gas -liquid_density 1 "
+        "-gas_density 1e-3 -surface_tension 1 -output_every 0 -output_dir " +
+        testing::scratch_directory("fit_bias_" + std::to_string(dim) + "d"));
+    Simulation simulation(PETSC_COMM_WORLD, p);
+    simulation.initialize();
+    const Grid& grid = simulation.grid();
+    const TrackingParameters fit = curvature_fit_parameters(p);
+    const Particles particles = particles_for_curvature_fits(simulation, p);
+    Vec jump = nullptr;
+    MLSLS_CALL(DMCreateGlobalVector(grid.face_dm(), &jump));
+    double reading[2];
+    for (const bool unbiased : {false, true}) {
+      const SurfaceTensionStats stats =
+          surface_tension_jumps(grid, fit, particles, simulation.regions(), simulation.chi(),
+                                simulation.phi(), gamma, 1e300, jump, unbiased);
+      PetscReal sum = 0.0;
+      MLSLS_CALL(VecNorm(jump, NORM_1, &sum));
+      reading[unbiased] = sum / gamma / static_cast<double>(stats.interface_faces) * radius / (dim - 1);
+    }
+    PetscPrintf(PETSC_COMM_WORLD,
+                "%dD drop of radius 4.8 h, fits at r = 3 h: mean |kappa| R / (dim - 1) %.4f as "
+                "fitted, %.4f without the bias\n",
+                dim, reading[0], reading[1]);
+    EXPECT_GT(reading[0], 1.02) << dim << "D";  // the bias is there to take off
+    EXPECT_NEAR(reading[1], 1.0, 0.01) << dim << "D";
+    EXPECT_LT(reading[1] - 1.0, 0.25 * (reading[0] - 1.0)) << dim << "D";
+    MLSLS_CALL(VecDestroy(&jump));
+  }
+}
+
 }  // namespace
 }  // namespace mlsls

@@ -117,6 +117,13 @@ struct Parameters {
   // tracking's own fits keep -tracking_mls_radius. Wider than the tracking's 2: the
   // curvature of moving particles is noise-limited (see flow_step.cpp).
   double curvature_mls_radius = 3.0;
+  // The curvature fits' own bias on a circle or sphere taken off (flow/surface_tension.hpp,
+  // without_quadratic_fit_bias): r = 3 cells reads a sphere of 4.8 cells' radius 4.6% too
+  // curved. Off by default: it leaves the fits' smoothing of curvature variations, which the
+  // bias had offset, uncorrected, and the inviscid mode-2 drop's frequency went from +0.60%
+  // to -2.27% off Lamb's at D/h 12.8 (+0.73% to +6.59% at 6.4). On for resting foams, whose
+  // equilibrium only the constant-curvature bias moves (the 3D double bubble's wall).
+  bool curvature_remove_fit_bias = false;
   // Smallest radius of curvature (cells) a surface-tension jump may use: |kappa| is cut to
   // (dim - 1) / (R_min h), the curvature of the smallest sphere the topology stage keeps
   // (-tracking_min_fragment_radius, 2.5 by default); see surface_tension.cpp.
