@@ -85,7 +85,7 @@ const char kUsage[] =
     "              worst junction angle against 120 degrees and the wall's curvature against\n"
     "              1/r2 - 1/r1, averaged from t = 2 s; volume drift; s_per_step. Any ranks.\n"
     "              -cases LIST  plateau, double_unequal, double_equal [all]\n"
-    "              -resolutions LIST (multiples of 4) [64,128]  -inputs DIR [inputs]\n"
+    "              -resolutions LIST [64,128] (3D: multiples of 4)  -inputs DIR [inputs]\n"
     "              -dim 2|3 [2] (3: the Plateau borders' dihedral angles and the 3D double\n"
     "              bubble of validation/double_bubble_3d.opts in its box at h = 1/n)\n"
     "              -case_options \"OPTIONS\" appended to every case's (-restart FILE ...)\n"

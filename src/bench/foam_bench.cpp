@@ -91,7 +91,7 @@ Result run_case(const std::string& which, long n, const FoamBenchOptions& option
 
 bool parse_foam_bench_args(int argc, const char* const* argv, FoamBenchOptions& options,
                            std::string& error) {
-  return parse_key_values(argc, argv, error, [&](const std::string& key, const std::string& value,
+  const bool parsed = parse_key_values(argc, argv, error, [&](const std::string& key, const std::string& value,
                                                  bool& ok) {
     if (key == "cases") {
       ok = parse_list(value, options.cases);
@@ -99,7 +99,7 @@ bool parse_foam_bench_args(int argc, const char* const* argv, FoamBenchOptions& 
         ok &= c == "plateau" || c == "double_unequal" || c == "double_equal";
     } else if (key == "resolutions") {
       ok = parse_list(value, options.resolutions);
-      for (long n : options.resolutions) ok &= n >= 16 && n % 4 == 0;
+      for (long n : options.resolutions) ok &= n >= 16;
     } else if (key == "dim") {
       ok = parse_value(value, options.dim) && (options.dim == 2 || options.dim == 3);
     } else if (key == "case_options") {
@@ -109,6 +109,13 @@ bool parse_foam_bench_args(int argc, const char* const* argv, FoamBenchOptions& 
     }
     return true;
   });
+  if (!parsed) return false;
+  for (long n : options.resolutions)
+    if (options.dim == 3 && n % 4 != 0) {  // the 3D double bubble's box is 3/4 x 1/2 x 1/2 m
+      error = "-resolutions: 3D takes multiples of 4, got " + std::to_string(n);
+      return false;
+    }
+  return true;
 }
 
 int run_foam_bench(const FoamBenchOptions& options, std::FILE* out) {

@@ -160,7 +160,8 @@ std::vector<BorderSample> plateau_border_samples(const InterfaceSnapshot3D& s) {
           Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance).eigenvectors().col(2);
       // The corners step along the lattice, which tilts that axis by several degrees; the
       // border lies in every film, so t is refined to the direction most nearly normal to
-      // the three films' normals (planes fitted to each film's points 1.5 h to 6 h away).
+      // the three films' normals (planes fitted to each film's points 0.75 h to 6 h from the
+      // border, within 6 h of the sample).
       const std::array<std::pair<int, int>, 3> pairs = {
           std::make_pair(r[0], r[1]), std::make_pair(r[1], r[2]), std::make_pair(r[0], r[2])};
       Eigen::Matrix3d normals = Eigen::Matrix3d::Zero();
@@ -301,6 +302,7 @@ void BorderAverage::add(const std::vector<BorderSample>& found) {
 }
 
 double BorderAverage::worst_error() const {
+  if (entries_.empty()) return NAN;  // no border found: nothing was measured
   double worst = 0.0;
   for (const auto& [regions, e] : entries_)
     for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(e.mean_angle(k) / 120.0 - 1.0));

@@ -39,16 +39,17 @@ inline double resolvable_curvature(int dim, double min_radius_cells, double h) {
 //   b = (m0 m6 - m2 m4) / (4 (m0 m4 - m2^2)),  m_k the kernel's k-th moment over the samples:
 // 0.0901 along a line (2D), 0.1140 over a disk (3D). Quadratics fitted to exact circles and
 // spheres with r = 3 cells read kappa 8.5% and 10.9% high at a radius of 3.2 cells, 2.0% and
-// 2.6% at 6.4, 0.12% and 0.16% at 25.6 (b within 7% of those values down to 3.2 cells); in the
-// unequal 3D double bubble at h = 1/48 (small cap 4.6 cells) this bias alone accounts for the
-// wall's curvature reading 7.9% off. Solved for kappa by fixed point (the bias is < 12%).
+// 2.6% at 6.4, 0.12% and 0.16% at 25.6 (b within 9% of those values down to 3.2 cells); in the
+// unequal 3D double bubble at h = 1/48 (small cap 4.8 cells) this bias alone accounts for the
+// wall's curvature reading 7.9% off. kappa (1 + c kappa^2) = kappa_fit is monotone and convex
+// for kappa > 0 (odd in kappa), so Newton from kappa_fit descends to its root for any bias.
 inline double without_quadratic_fit_bias(int dim, double kappa_fit, double fit_radius) {
   const double b = dim == 2 ? 0.0901 : 0.1140;
+  const double scale = fit_radius / (dim - 1);
+  const double c = b * scale * scale;
   double kappa = kappa_fit;
-  for (int iteration = 0; iteration < 4; ++iteration) {
-    const double principal = kappa * fit_radius / (dim - 1);
-    kappa = kappa_fit / (1.0 + b * principal * principal);
-  }
+  for (int iteration = 0; iteration < 8; ++iteration)
+    kappa -= (kappa * (1.0 + c * kappa * kappa) - kappa_fit) / (1.0 + 3.0 * c * kappa * kappa);
   return kappa;
 }
 

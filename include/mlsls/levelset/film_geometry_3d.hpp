@@ -90,7 +90,7 @@ class BorderAverage {
   void add(const std::vector<BorderSample>& found);
   const std::map<std::array<int, 3>, Entry>& entries() const { return entries_; }
   int snapshots() const { return snapshots_; }
-  double worst_error() const;  // largest |mean angle / 120 - 1|
+  double worst_error() const;  // largest |mean angle / 120 - 1|; NaN when no border was found
 
  private:
   std::map<std::array<int, 3>, Entry> entries_;
