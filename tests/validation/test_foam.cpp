@@ -24,7 +24,7 @@ constexpr double kAngleBar = 0.02;  // VALIDATION.md: every angle within 2% of 1
 constexpr double kWallBar = 0.02;   // VALIDATION.md: the wall's curvature within 2%
 // The double bubble's input takes the curvature fits' own bias on circles off
 // (-curvature_remove_fit_bias; it is not in the equilibrium): its rim at 128^2 (small bubble
-// 11.5 cells in radius) is then 1.51% (unequal) and 0.84% (equal) off 120 degrees, within the
+// 11.5 cells in radius) is then 1.15% (unequal) and 1.05% (equal) off 120 degrees, within the
 // 2% bar; with the bias (the default elsewhere) 2.35% and 2.51%, first order in h.
 
 // The standard 2D double bubble of outer radii r1 >= r2 centred in [0,1]^2 on an n^2 grid:

@@ -111,9 +111,9 @@ CaseParameters case_parameters(const std::string& options, const std::string& sc
 
 // The 3D unequal double bubble (validation/double_bubble_3d.opts, which takes the curvature
 // fits' own bias on spheres off) at h = 1/48, the small bubble 4.8 cells in radius, on the
-// input's box (1 rank here: 511 steps, 16 min). Measured: the wall's curvature -0.92% off the
-// caps' difference and the rim 1.08% off 120 degrees, within the 2% bars (with the bias,
-// -7.90% and 4.90%; at h = 1/64 -3.56% and 3.40%). The small bubble's volume reads +1.02% off
+// input's box (1 rank here: 511 steps, 16 min). Measured: the wall's curvature -1.72% off the
+// caps' difference and the rim 1.32% off 120 degrees, within the 2% bars (with the bias,
+// -7.90% and 4.90%; at h = 1/64 -3.56% and 3.40%). The small bubble's volume reads +0.89% off
 // its target (+0.58% with the bias, +0.23% at 1/64 with it): the 0.1% bar is not met in 3D,
 // and 1.5% guards it here.
 constexpr double kWallBar = 0.02;      // VALIDATION.md: within 2% of 1/r2 - 1/r1
