@@ -105,8 +105,8 @@ SettledFoam settle_double_bubble(const CaseParameters& make, const FoamTimes& ti
     } else {
       const InterfaceSnapshot3D s =
           gather_interfaces_3d(simulation.grid(), simulation.chi(), simulation.particles());
-      result.borders.add(plateau_border_samples(s));
-      const std::vector<BorderCorner> corners = border_corners(s);
+      const std::vector<BorderCorner> corners = border_corners(s);  // rim and sphere fits
+      result.borders.add(plateau_border_samples(s, corners));
       k1 = fit_film_sphere(s, 0, 1, corners).curvature;
       k2 = fit_film_sphere(s, 0, 2, corners).curvature;
       k3 = fit_film_sphere(s, 1, 2, corners).curvature;

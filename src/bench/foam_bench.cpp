@@ -33,14 +33,18 @@ Result run_case(const std::string& which, long n, const FoamBenchOptions& option
                 std::FILE* out) {
   std::ostringstream base;
   const bool three_d = options.dim == 3;
-  if (which == "plateau")
+  if (which == "plateau") {
     base << "-options_file " << options.inputs << "/four_bubbles_" << options.dim << "d.opts -flow"
          << " -grid_cells " << n;
-  else
+  } else {
     base << "-options_file " << options.inputs << "/validation/double_bubble_" << options.dim
          << "d.opts -scene_double_bubble " << (which == "double_unequal" ? "0.2,0.1" : "0.15,0.15")
-         // 3D: the input file's box, 0.75 x 0.5 x 0.5 m, at h = 1/n.
-         << " -grid_cells " << (three_d ? std::to_string(3 * n / 4) + "," + std::to_string(n / 2) + "," + std::to_string(n / 2) : std::to_string(n));
+         << " -grid_cells ";
+    if (three_d)  // the input file's box, 0.75 x 0.5 x 0.5 m, at h = 1/n
+      base << 3 * n / 4 << "," << n / 2 << "," << n / 2;
+    else
+      base << n;
+  }
   base << " -output_every 0 -output_dir " << options.output_dir << "/" << which << "_"
        << options.dim << "d_" << n << " " << options.case_options << " ";
   const CaseParameters make = [&](const std::string& extra) {
@@ -91,8 +95,8 @@ Result run_case(const std::string& which, long n, const FoamBenchOptions& option
 
 bool parse_foam_bench_args(int argc, const char* const* argv, FoamBenchOptions& options,
                            std::string& error) {
-  const bool parsed = parse_key_values(argc, argv, error, [&](const std::string& key, const std::string& value,
-                                                 bool& ok) {
+  const bool parsed = parse_key_values(argc, argv, error, [&](const std::string& key,
+                                                               const std::string& value, bool& ok) {
     if (key == "cases") {
       ok = parse_list(value, options.cases);
       for (const std::string& c : options.cases)

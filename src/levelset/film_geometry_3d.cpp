@@ -109,6 +109,12 @@ std::vector<BorderCorner> border_corners(const InterfaceSnapshot3D& s) {
   for (PetscInt k = 0; k + 1 < nz; ++k)
     for (PetscInt j = 0; j + 1 < ny; ++j)
       for (PetscInt i = 0; i + 1 < nx; ++i) {
+        // Most blocks hold one region: leave them before building the set.
+        const int first = chi(i, j, k);
+        bool uniform = true;
+        for (int c = 1; c < 8 && uniform; ++c)
+          uniform = chi(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2)) == first;
+        if (uniform) continue;
         std::set<int> present;
         for (int c = 0; c < 8; ++c) present.insert(chi(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2)));
         if (present.size() < 3) continue;
@@ -122,7 +128,11 @@ std::vector<BorderCorner> border_corners(const InterfaceSnapshot3D& s) {
 }
 
 std::vector<BorderSample> plateau_border_samples(const InterfaceSnapshot3D& s) {
-  const std::vector<BorderCorner> corners = border_corners(s);
+  return plateau_border_samples(s, border_corners(s));
+}
+
+std::vector<BorderSample> plateau_border_samples(const InterfaceSnapshot3D& s,
+                                                 const std::vector<BorderCorner>& corners) {
   std::vector<Point3> vertices;
   std::map<std::array<int, 3>, std::vector<Point3>> borders;
   for (const BorderCorner& c : corners) {

@@ -58,6 +58,9 @@ struct BorderSample {
 // Samples every 3 h along every Plateau border, 4 h or more from where four regions meet,
 // whose three films hold enough particles to fit.
 std::vector<BorderSample> plateau_border_samples(const InterfaceSnapshot3D& snapshot);
+// The same from the snapshot's border_corners, when the caller needs them too.
+std::vector<BorderSample> plateau_border_samples(const InterfaceSnapshot3D& snapshot,
+                                                 const std::vector<BorderCorner>& corners);
 
 struct SphereFit {
   Point3 centre = {0.0, 0.0, 0.0};  // (0, 0, 0) for a plane
