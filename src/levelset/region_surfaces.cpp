@@ -21,7 +21,10 @@ RegionSurfaces::RegionSurfaces(const Grid& grid, const TrackingParameters& t,
   const double reach = tracking_halo_width(grid, t);
   const int dim = grid.dim();
   for (size_t p = 0; p < particles.size(); ++p) {
-    int walls[3], count = 0;  // wall index 2 d (lower) or 2 d + 1 (upper)
+    // Wall index 2 d (lower) or 2 d + 1 (upper). A domain narrower than twice the reach
+    // puts a particle near both walls of an axis: up to 2 dim walls (3 overflowed on a
+    // 12-cell 3D box and crashed the run).
+    int walls[6], count = 0;
     for (int d = 0; d < dim; ++d) {
       if (particles.position[d][p] - grid.lower()[d] < reach) walls[count++] = 2 * d;
       if (grid.upper()[d] - particles.position[d][p] < reach) walls[count++] = 2 * d + 1;
