@@ -11,6 +11,7 @@
 // The interfaces then move with u^{n+1} (track_interfaces).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "mlsls/app/simulation.hpp"
 #include "mlsls/core/error.hpp"
@@ -117,6 +118,7 @@ void Simulation::solve_flow() {
   // the oscillating drop's kinetic energy x14 in its last step of 2.4e-5 s), nor one the
   // advection limit cut (time_step.cpp: TimeStep::control).
   update_derived_fields();  // current region volumes
+  check_volume_runaway();
   const double gain_dt = std::max(dt_, control_dt_);
   const double k_p = p.volume_control_steps > 0.0 ? 2.3 / (p.volume_control_steps * gain_dt) : 0.0;
   const double k_i = (k_p / 8.4) * (k_p / 8.4);
@@ -178,6 +180,22 @@ void Simulation::solve_flow() {
   solver_round_off_stop_ = stats.round_off_stop;
   MLSLS_CALL(PetscLogStagePop());
   stage_seconds_.projection += MPI_Wtime() - start;
+}
+
+void Simulation::check_volume_runaway() const {
+  const double factor = parameters_.volume_runaway_factor;
+  if (!(factor > 0.0)) return;
+  const double cell_volume = std::pow(grid_->h(), static_cast<int>(parameters_.dim));
+  const long r = runaway_region(regions_, factor, 8.0 * cell_volume);
+  if (r < 0) return;
+  const Region& region = regions_[static_cast<size_t>(r)];
+  char ratio[96];
+  std::snprintf(ratio, sizeof ratio, "%.3g times its target volume (-volume_runaway_factor %g)",
+                region.volume / region.target_volume, factor);
+  throw StepFailure("stage flow: region " + std::to_string(r) + " (" + region.origin +
+                    ") holds " + ratio +
+                    ": the tracking lost the films around it and it is flooding its "
+                    "neighbours; a finer grid, a slower approach or -gas_viscosity may help");
 }
 
 }  // namespace mlsls

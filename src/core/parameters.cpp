@@ -75,6 +75,7 @@ const char* const kNumericOptions[] = {"-dim",
                                        "-surface_tension",
                                        "-pressure_reuse_steps",
                                        "-volume_control_steps",
+                                       "-volume_runaway_factor",
                                        "-liquid_viscosity",
                                        "-gas_viscosity",
                                        "-vortex_period",
@@ -258,6 +259,11 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
                                "Response time of the divergence control that holds each "
                                "region's volume (steps; 0: off)",
                                nullptr, p.volume_control_steps, &p.volume_control_steps, nullptr));
+    PetscCall(PetscOptionsReal("-volume_runaway_factor",
+                               "Stop the run when a region holds more than this many times its "
+                               "target volume (0: no check)",
+                               nullptr, p.volume_runaway_factor, &p.volume_runaway_factor,
+                               nullptr));
     PetscCall(PetscOptionsEList("-velocity_limiter",
                                 "MacCormack limiter of the velocity advection: none, clamp to the "
                                 "stencil's bounds, or revert to semi-Lagrangian there",
@@ -453,6 +459,9 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   require(p.gas_density > 0, "-gas_density: must be positive");
   require(p.surface_tension >= 0, "-surface_tension: must be >= 0");
   require(p.pressure_reuse_steps >= 0, "-pressure_reuse_steps: must be >= 0");
+  require(p.volume_runaway_factor == 0.0 || p.volume_runaway_factor > 1.0,
+          "-volume_runaway_factor: must be 0 (no check) or above 1, got " +
+              std::to_string(p.volume_runaway_factor));
   require(p.volume_control_steps == 0.0 ||
               (p.volume_control_steps >= 5.0 && p.volume_control_steps <= 1e4),
           "-volume_control_steps: must be 0 (off) or lie in [5, 10000] steps, got " +

@@ -8,6 +8,7 @@
 #include "mlsls/core/error.hpp"
 #include "mlsls/grid/face_interpolation.hpp"
 #include "mlsls/grid/grid.hpp"
+#include "mlsls/grid/regions.hpp"
 #include "support/test_support.hpp"
 
 namespace mlsls {
@@ -107,6 +108,29 @@ TEST(Grid, FaceInterpolationIsExactForLinearFields2D) {
 
 TEST(Grid, FaceInterpolationIsExactForLinearFields3D) {
   check_linear_interpolation("-dim 3 -grid_cells 10");
+}
+
+// The runaway check (-volume_runaway_factor) names the first region over the factor, and
+// leaves out regions whose target lies below the size floor.
+TEST(Regions, RunawayRegionIsTheFirstOverItsFactor) {
+  RegionTable table;
+  auto add = [&](double target, double volume) {
+    Region r;
+    r.target_volume = target;
+    r.volume = volume;
+    table.rows().push_back(r);
+  };
+  add(0.9, 0.8);     // the ambient, squeezed
+  add(0.01, 0.029);  // 2.9 times
+  add(0.01, 0.031);  // 3.1 times
+  add(1e-5, 1e-3);   // a fragment, 100 times, below the floor
+  add(0.0, 0.02);    // no target yet
+  EXPECT_EQ(runaway_region(table, 3.0, 1e-4), 2);
+  EXPECT_EQ(runaway_region(table, 2.5, 1e-4), 1);
+  EXPECT_EQ(runaway_region(table, 3.2, 1e-4), -1);
+  EXPECT_EQ(runaway_region(table, 3.0, 0.02), -1);
+  EXPECT_EQ(runaway_region(table, 3.0, 1e-6), 2);   // 2 comes before the fragment
+  EXPECT_EQ(runaway_region(table, 50.0, 1e-6), 3);  // the fragment, once above the floor
 }
 
 }  // namespace

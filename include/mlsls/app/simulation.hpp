@@ -98,6 +98,8 @@ class Simulation {
   void update_derived_fields();              // write_output.cpp: density, cell velocity
   // Throws StepFailure naming the step, the stage, the field and the region of its first
   // non-finite value (collective).
+  // StepFailure when a region holds over -volume_runaway_factor times its target volume.
+  void check_volume_runaway() const;
   void check_finite(const char* stage) const;
   long region_of_fastest_face() const;  // collective
   // This rank's cell (flat owned index) of entry `entry` of a global face-DM (faces) or

@@ -113,6 +113,11 @@ struct Parameters {
   // drift at step 1000 -0.005%, +0.005%, -0.32%, -1.86% (the moving interface's own loss);
   // energy decay 3.56, 3.32, 3.34, 3.37 per second. So the control is not what damps it.
   double volume_control_steps = 25.0;
+  // A region holding more than this many times its target volume stops the run (a
+  // StepFailure: the last good state is written). No flow or control grows a bubble so: it
+  // means the tracking lost the films around it and the region is flooding its neighbours
+  // (3D bubbles colliding at D/h 10 to 14 grew 4 to 20 times in 0.3 s). 0: no check.
+  double volume_runaway_factor = 3.0;
   // MLS kernel radius (cells) of the curvature fits of the surface-tension jumps; the
   // tracking's own fits keep -tracking_mls_radius. Wider than the tracking's 2: the
   // curvature of moving particles is noise-limited (see flow_step.cpp).

@@ -60,6 +60,11 @@ class RegionTable {
   std::vector<Region> rows_;
 };
 
+// The first region holding more than `factor` times its target volume, among those whose
+// target is at least `min_volume` (a few cells' worth: a tiny region's measure moves by a
+// cell); -1 if none.
+long runaway_region(const RegionTable& regions, double factor, double min_volume);
+
 // Whether `region` is a row of the table with that phase (false for -1 and unknown ids).
 inline bool has_phase(const RegionTable& regions, long region, Phase phase) {
   return region >= 0 && region < static_cast<long>(regions.size()) &&
