@@ -194,8 +194,8 @@ void Simulation::check_volume_runaway() const {
                 region.volume / region.target_volume, factor);
   throw StepFailure("stage flow: region " + std::to_string(r) + " (" + region.origin +
                     ") holds " + ratio +
-                    ": the tracking lost the films around it and it is flooding its "
-                    "neighbours; a finer grid, a slower approach or -gas_viscosity may help");
+                    ": the tracking lost the films around it and it is taking its "
+                    "neighbours' cells (README, Status: the 3D collisions where this is seen)");
 }
 
 }  // namespace mlsls
