@@ -119,7 +119,8 @@ void RegionTable::unpack(const std::vector<double>& values) {
 
 long runaway_region(const RegionTable& regions, double factor, double min_volume) {
   for (size_t r = 0; r < regions.size(); ++r)
-    if (regions[r].target_volume >= min_volume && regions[r].volume > factor * regions[r].target_volume)
+    if (regions[r].target_volume >= min_volume &&
+        regions[r].volume > factor * regions[r].target_volume)
       return static_cast<long>(r);
   return -1;
 }

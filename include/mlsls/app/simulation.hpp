@@ -96,10 +96,10 @@ class Simulation {
   void track_interfaces();                   // simulation.cpp: paper 4.2.1-4.2.3 in order
   void write_checkpoint_now();               // write_output.cpp
   void update_derived_fields();              // write_output.cpp: density, cell velocity
-  // Throws StepFailure naming the step, the stage, the field and the region of its first
-  // non-finite value (collective).
   // StepFailure when a region holds over -volume_runaway_factor times its target volume.
   void check_volume_runaway() const;
+  // Throws StepFailure naming the step, the stage, the field and the region of its first
+  // non-finite value (collective).
   void check_finite(const char* stage) const;
   long region_of_fastest_face() const;  // collective
   // This rank's cell (flat owned index) of entry `entry` of a global face-DM (faces) or
