@@ -109,14 +109,11 @@ std::vector<BorderCorner> border_corners(const InterfaceSnapshot3D& s) {
   for (PetscInt k = 0; k + 1 < nz; ++k)
     for (PetscInt j = 0; j + 1 < ny; ++j)
       for (PetscInt i = 0; i + 1 < nx; ++i) {
+        int block[8];
+        for (int c = 0; c < 8; ++c) block[c] = chi(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2));
         // Most blocks hold one region: leave them before building the set.
-        const int first = chi(i, j, k);
-        bool uniform = true;
-        for (int c = 1; c < 8 && uniform; ++c)
-          uniform = chi(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2)) == first;
-        if (uniform) continue;
-        std::set<int> present;
-        for (int c = 0; c < 8; ++c) present.insert(chi(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2)));
+        if (std::all_of(block + 1, block + 8, [&](int r) { return r == block[0]; })) continue;
+        const std::set<int> present(block, block + 8);
         if (present.size() < 3) continue;
         BorderCorner corner{{s.lower[0] + (i + 1) * s.h, s.lower[1] + (j + 1) * s.h,
                              s.lower[2] + (k + 1) * s.h},
