@@ -224,8 +224,7 @@ void Simulation::track_interfaces() {
   // 4.2.2: regional level sets from MLS fits (halo copies for fits near rank borders).
   MLSLS_CALL(PetscLogStagePush(stage_particles_to_grid_));
   exchange_->exchange_halo(particles_, tracking_halo_width(*grid_, t));
-  tracking_stats_ = particles_to_grid(*grid_, t, particles_, static_cast<int>(regions_.size()),
-                                      *level_sets_, chi_, phi_);
+  tracking_stats_ = particles_to_grid(*grid_, t, particles_, regions_, *level_sets_, chi_, phi_);
   check_finite("particles_to_grid");
   MLSLS_CALL(PetscLogStagePop());
   stage_seconds_.particles_to_grid += MPI_Wtime() - start;
@@ -278,9 +277,9 @@ void Simulation::track_interfaces() {
     PetscPrintf(
         comm_,
         "  tracking: band %lld  overlap %lld  vacuum %lld  fallback %lld  beyond_edge %lld  "
-        "reseeded %lld  removed %lld  lost %lld  disagreeing %lld  subcell %lld  unbound %lld  "
-        "settle %d passes (last %.1e h)\n",
-        s.band_cells, s.overlap_cells, s.vacuum_cells, s.fallback_fits, s.beyond_edge,
+        "flipped %lld  reseeded %lld  removed %lld  lost %lld  disagreeing %lld  subcell %lld  "
+        "unbound %lld  settle %d passes (last %.1e h)\n",
+        s.band_cells, s.overlap_cells, s.vacuum_cells, s.fallback_fits, s.beyond_edge, s.flipped,
         s.reseeded_cells, s.removed, s.lost, s.disagreeing, s.subcell, topology.unbound_cells,
         s.settle_passes, s.settle_rms);
   }

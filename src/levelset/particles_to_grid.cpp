@@ -27,11 +27,68 @@ constexpr double kSideCosine = 0.5;
 // cells of its centre (see particles_to_grid).
 constexpr double kJoinReach = 1.5;
 
+// Indicator values (region indices; -1 for none) of the 3^dim neighbourhood of owned cells,
+// from a ghosted copy: cells beyond a wall read -1.
+class Neighbourhood {
+ public:
+  Neighbourhood(const Grid& grid, Vec values)
+      : grid_(grid),
+        copy_(grid.cell_dm(), values, -1.0),
+        box_(ghosted_box(grid.cell_dm(), grid.dim())) {}
+
+  // f(value) for every cell of the neighbourhood of owned cell c (c itself too with
+  // include_self) that holds a region.
+  template <typename F>
+  void visit(size_t c, bool include_self, F f) const {
+    const CellRange& owned = grid_.owned();
+    const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];
+    const PetscInt i = owned.begin[0] + static_cast<PetscInt>(c) % nx,
+                   j = owned.begin[1] + (static_cast<PetscInt>(c) / nx) % ny,
+                   k = owned.begin[2] + static_cast<PetscInt>(c) / (nx * ny);
+    const int reach_z = grid_.dim() == 3 ? 1 : 0;
+    for (int dk = -reach_z; dk <= reach_z; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          if (!include_self && di == 0 && dj == 0 && dk == 0) continue;
+          const PetscInt a = i + di, b = j + dj, e = k + dk;
+          if (a < box_.start[0] || b < box_.start[1] || e < box_.start[2] ||
+              a >= box_.start[0] + box_.size[0] || b >= box_.start[1] + box_.size[1] ||
+              e >= box_.start[2] + box_.size[2])
+            continue;
+          const double region = PetscRealPart(copy_.values()[box_.index(a, b, e)]);
+          if (region >= 0) f(region);
+        }
+  }
+
+  // The region of owned cell c itself (-1 for none).
+  double at(size_t c) const {
+    const CellRange& owned = grid_.owned();
+    const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];
+    const PetscInt i = owned.begin[0] + static_cast<PetscInt>(c) % nx,
+                   j = owned.begin[1] + (static_cast<PetscInt>(c) / nx) % ny,
+                   k = owned.begin[2] + static_cast<PetscInt>(c) / (nx * ny);
+    return PetscRealPart(copy_.values()[box_.index(i, j, k)]);
+  }
+
+  // Whether `region` holds a cell of c's neighbourhood, c included.
+  bool contains(size_t c, double region) const {
+    bool found = false;
+    visit(c, true, [&](double value) { found = found || value == region; });
+    return found;
+  }
+
+ private:
+  const Grid& grid_;
+  LocalCopy copy_;
+  ArrayBox box_;
+};
+
 // Algorithm 1 for every owned band cell of one region; slots updated in place.
 template <int Dim>
 void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionSurfaces& surfaces,
-                    int region, PetscScalar* slots, std::vector<int>& near_regions,
-                    Particles& particles, TrackingStats& stats) {
+                    const RegionTable& regions, int region, const Neighbourhood& previous,
+                    PetscScalar* slots,
+                    std::vector<int>& near_regions, Particles& particles, TrackingStats& stats) {
   const Particles& sorted = surfaces.sorted();
   const size_t begin = surfaces.begin(region), end = surfaces.end(region);
   const double h = grid.h();
@@ -120,7 +177,23 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
     }
     const PetscInt local =
         ((k - owned.begin[2]) * ny + (j - owned.begin[1])) * nx + (i - owned.begin[0]);
-    insert_slot(&slots[local * kSlotDofs], slot_count, region, sample.signed_distance);
+    // Interfaces move less than a cell a step (CFL), so a cell none of whose 3^dim
+    // neighbourhood held the region before this step lies outside it: an inside value there
+    // is the far sheet of a region thinner than the particle spacing. Where a gas region's
+    // two sheets meet or cross (the ambient's two sides of a closing gap between bubbles, 3D
+    // films above all), the closest particle is as likely the far sheet's, whose sign is the
+    // other: the ambient claimed the bubbles' cells to 3.5 h deep, and those claims kept its
+    // particles in the film alive. Only between gas regions: on a liquid-gas sheet thinner
+    // than a cell (the single vortex's tail) those values keep the tail's end, and putting
+    // them outside lost the vortex 1.3% of its area instead of 0.9%.
+    double phi_i = sample.signed_distance;
+    if (phi_i < 0.0 && has_phase(regions, region, Phase::gas) &&
+        has_phase(regions, std::lround(previous.at(local)), Phase::gas) &&
+        !previous.contains(local, region)) {
+      phi_i = -phi_i;
+      ++stats.flipped;
+    }
+    insert_slot(&slots[local * kSlotDofs], slot_count, region, phi_i);
     // Whether one of the region's particles lies within a cell and a half of the centre.
     double d2 = 0.0;
     for (int d = 0; d < Dim; ++d) {
@@ -135,52 +208,6 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
         }
   }
 }
-
-// Indicator values (region indices; -1 for none) of the 3^dim neighbourhood of owned cells,
-// from a ghosted copy: cells beyond a wall read -1.
-class Neighbourhood {
- public:
-  Neighbourhood(const Grid& grid, Vec values)
-      : grid_(grid),
-        copy_(grid.cell_dm(), values, -1.0),
-        box_(ghosted_box(grid.cell_dm(), grid.dim())) {}
-
-  // f(value) for every cell of the neighbourhood of owned cell c (c itself too with
-  // include_self) that holds a region.
-  template <typename F>
-  void visit(size_t c, bool include_self, F f) const {
-    const CellRange& owned = grid_.owned();
-    const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];
-    const PetscInt i = owned.begin[0] + static_cast<PetscInt>(c) % nx,
-                   j = owned.begin[1] + (static_cast<PetscInt>(c) / nx) % ny,
-                   k = owned.begin[2] + static_cast<PetscInt>(c) / (nx * ny);
-    const int reach_z = grid_.dim() == 3 ? 1 : 0;
-    for (int dk = -reach_z; dk <= reach_z; ++dk)
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) {
-          if (!include_self && di == 0 && dj == 0 && dk == 0) continue;
-          const PetscInt a = i + di, b = j + dj, e = k + dk;
-          if (a < box_.start[0] || b < box_.start[1] || e < box_.start[2] ||
-              a >= box_.start[0] + box_.size[0] || b >= box_.start[1] + box_.size[1] ||
-              e >= box_.start[2] + box_.size[2])
-            continue;
-          const double region = PetscRealPart(copy_.values()[box_.index(a, b, e)]);
-          if (region >= 0) f(region);
-        }
-  }
-
-  // Whether `region` holds a cell of c's neighbourhood, c included.
-  bool contains(size_t c, double region) const {
-    bool found = false;
-    visit(c, true, [&](double value) { found = found || value == region; });
-    return found;
-  }
-
- private:
-  const Grid& grid_;
-  LocalCopy copy_;
-  ArrayBox box_;
-};
 
 // Votes of a neighbourhood: the region most cells hold, ties to the smaller region, so that
 // the result does not depend on the visiting order.
@@ -280,8 +307,10 @@ void erode_stale_interior(const Grid& grid, Vec chi, const std::vector<unsigned 
 }  // namespace
 
 TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, Particles& particles,
-                                int region_count, RegionalLevelSets& level_sets, Vec chi, Vec phi) {
+                                const RegionTable& regions, RegionalLevelSets& level_sets, Vec chi,
+                                Vec phi) {
   TrackingStats stats;
+  const int region_count = static_cast<int>(regions.size());
   // A canonical order (region, id) makes every fit independent of the rank count.
   const RegionSurfaces surfaces(grid, t, particles, region_count);
   PetscScalar* slots = nullptr;
@@ -289,18 +318,20 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
   const PetscInt cells = grid.owned().count();
   for (PetscInt c = 0; c < cells; ++c) clear_slots(&slots[c * kSlotDofs]);
   std::vector<int> near_regions(static_cast<size_t>(cells) * kMaxSlots, -1);
+  // The indicator before this step, with ghosts: interfaces move less than a cell per step
+  // (CFL), so a cell may only join a region that one of its neighbours belonged to. This
+  // keeps a wrong fit at an under-resolved tip from planting an island of that region, and
+  // bounds the signs of the fits (region_to_grid).
+  const Neighbourhood previous(grid, chi);
   for (int region = 0; region < region_count; ++region) {
     if (!surfaces.has_particles(region)) continue;
     if (grid.dim() == 2)
-      region_to_grid<2>(grid, t, surfaces, region, slots, near_regions, particles, stats);
+      region_to_grid<2>(grid, t, surfaces, regions, region, previous, slots, near_regions,
+                        particles, stats);
     else
-      region_to_grid<3>(grid, t, surfaces, region, slots, near_regions, particles, stats);
+      region_to_grid<3>(grid, t, surfaces, regions, region, previous, slots, near_regions,
+                        particles, stats);
   }
-
-  // The indicator before this step, with ghosts: interfaces move less than a cell per step
-  // (CFL), so a cell may only join a region that one of its neighbours belonged to. This
-  // keeps a wrong fit at an under-resolved tip from planting an island of that region.
-  const Neighbourhood previous(grid, chi);
 
   // Correction, phi_G and chi_G per cell.
   PetscScalar* chi_array = nullptr;
@@ -365,14 +396,15 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
   // phi_G in the region interiors by fast sweeping from the band (redistance.hpp).
   redistance_interior(grid, phi, t.band * h);
 
-  long long counts[5] = {stats.band_cells, stats.overlap_cells, stats.vacuum_cells,
-                         stats.fallback_fits, stats.beyond_edge};
-  MPI_Allreduce(MPI_IN_PLACE, counts, 5, MPI_LONG_LONG, MPI_SUM, grid.comm());
+  long long counts[6] = {stats.band_cells,    stats.overlap_cells, stats.vacuum_cells,
+                         stats.fallback_fits, stats.beyond_edge,   stats.flipped};
+  MPI_Allreduce(MPI_IN_PLACE, counts, 6, MPI_LONG_LONG, MPI_SUM, grid.comm());
   stats.band_cells = counts[0];
   stats.overlap_cells = counts[1];
   stats.vacuum_cells = counts[2];
   stats.fallback_fits = counts[3];
   stats.beyond_edge = counts[4];
+  stats.flipped = counts[5];
   return stats;
 }
 

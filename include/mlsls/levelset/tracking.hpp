@@ -25,6 +25,7 @@ struct TrackingStats {
   long long vacuum_cells = 0;    // no region claims the cell by more than h/2
   long long fallback_fits = 0;   // Algorithm 1 fell back to the closest particle
   long long beyond_edge = 0;     // band values skipped: the cell lies off a particle curve's end
+  long long flipped = 0;         // inside values put outside: no neighbour held the region
   long long reseeded_cells = 0;  // (cell, region) pairs refilled
   long long removed = 0;         // particles removed as too close to a neighbour
   long long lost = 0;            // particles that left their region's band and were dropped
@@ -79,7 +80,7 @@ void advect_particles(const Grid& grid, Vec face_velocity, double dt, Particles&
 // band. Cells outside every band keep chi and get phi_G = -band (redistanced afterwards).
 // Owned particles get the normal of their region's MLS surface at their foot.
 TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& tracking,
-                                Particles& particles, int region_count,
+                                Particles& particles, const RegionTable& regions,
                                 RegionalLevelSets& level_sets, Vec chi, Vec phi);
 
 // Moves particles onto the corrected phi_i = 0 (eq. 4, see the file), reseeds
