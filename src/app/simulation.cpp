@@ -277,9 +277,9 @@ void Simulation::track_interfaces() {
     PetscPrintf(
         comm_,
         "  tracking: band %lld  overlap %lld  vacuum %lld  fallback %lld  beyond_edge %lld  "
-        "flipped %lld  reseeded %lld  removed %lld  lost %lld  disagreeing %lld  subcell %lld  "
+        "capped %lld  reseeded %lld  removed %lld  lost %lld  disagreeing %lld  subcell %lld  "
         "unbound %lld  settle %d passes (last %.1e h)\n",
-        s.band_cells, s.overlap_cells, s.vacuum_cells, s.fallback_fits, s.beyond_edge, s.flipped,
+        s.band_cells, s.overlap_cells, s.vacuum_cells, s.fallback_fits, s.beyond_edge, s.capped,
         s.reseeded_cells, s.removed, s.lost, s.disagreeing, s.subcell, topology.unbound_cells,
         s.settle_passes, s.settle_rms);
   }

@@ -177,21 +177,27 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
     }
     const PetscInt local =
         ((k - owned.begin[2]) * ny + (j - owned.begin[1])) * nx + (i - owned.begin[0]);
-    // Interfaces move less than a cell a step (CFL), so a cell none of whose 3^dim
-    // neighbourhood held the region before this step lies outside it: an inside value there
-    // is the far sheet of a region thinner than the particle spacing. Where a gas region's
-    // two sheets meet or cross (the ambient's two sides of a closing gap between bubbles, 3D
-    // films above all), the closest particle is as likely the far sheet's, whose sign is the
-    // other: the ambient claimed the bubbles' cells to 3.5 h deep, and those claims kept its
-    // particles in the film alive. Only between gas regions: on a liquid-gas sheet thinner
-    // than a cell (the single vortex's tail) those values keep the tail's end, and putting
-    // them outside lost the vortex 1.3% of its area instead of 0.9%.
+    // Interfaces move at most t.step_travel cells a step (the CFL number), so a gas region's
+    // inside value at a cell that another gas region held before this step is at most that
+    // deep, and at a cell none of whose 3^dim neighbourhood it held there is none: such
+    // values come from the far sheet of a region thinner than the particle spacing. Where
+    // the ambient's two sheets meet or cross (its two sides of a closing gap between bubbles,
+    // 3D films above all), the closest particle is as likely the far sheet's, whose sign is
+    // the other: the ambient claimed the bubbles' cells to 3.5 h deep, those claims kept its
+    // particles in the films alive, and one bubble flooded its neighbours. Only between gas
+    // regions: on a liquid-gas sheet thinner than a cell (the single vortex's tail) such
+    // values keep the tail's end (putting them outside lost the vortex 1.3% of its area
+    // instead of 0.9%).
     double phi_i = sample.signed_distance;
-    if (phi_i < 0.0 && has_phase(regions, region, Phase::gas) &&
-        has_phase(regions, std::lround(previous.at(local)), Phase::gas) &&
-        !previous.contains(local, region)) {
-      phi_i = -phi_i;
-      ++stats.flipped;
+    if (phi_i < 0.0 && has_phase(regions, region, Phase::gas)) {
+      const long before = std::lround(previous.at(local));
+      if (before != region && has_phase(regions, before, Phase::gas)) {
+        const double deepest = previous.contains(local, region) ? -t.step_travel * h : 0.0;
+        if (phi_i < deepest) {
+          phi_i = deepest < 0.0 ? deepest : -phi_i;
+          ++stats.capped;
+        }
+      }
     }
     insert_slot(&slots[local * kSlotDofs], slot_count, region, phi_i);
     // Whether one of the region's particles lies within a cell and a half of the centre.
@@ -321,7 +327,7 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
   // The indicator before this step, with ghosts: interfaces move less than a cell per step
   // (CFL), so a cell may only join a region that one of its neighbours belonged to. This
   // keeps a wrong fit at an under-resolved tip from planting an island of that region, and
-  // bounds the signs of the fits (region_to_grid).
+  // bounds the gas regions' inside values (region_to_grid).
   const Neighbourhood previous(grid, chi);
   for (int region = 0; region < region_count; ++region) {
     if (!surfaces.has_particles(region)) continue;
@@ -397,14 +403,14 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
   redistance_interior(grid, phi, t.band * h);
 
   long long counts[6] = {stats.band_cells,    stats.overlap_cells, stats.vacuum_cells,
-                         stats.fallback_fits, stats.beyond_edge,   stats.flipped};
+                         stats.fallback_fits, stats.beyond_edge,   stats.capped};
   MPI_Allreduce(MPI_IN_PLACE, counts, 6, MPI_LONG_LONG, MPI_SUM, grid.comm());
   stats.band_cells = counts[0];
   stats.overlap_cells = counts[1];
   stats.vacuum_cells = counts[2];
   stats.fallback_fits = counts[3];
   stats.beyond_edge = counts[4];
-  stats.flipped = counts[5];
+  stats.capped = counts[5];
   return stats;
 }
 

@@ -25,7 +25,7 @@ struct TrackingStats {
   long long vacuum_cells = 0;    // no region claims the cell by more than h/2
   long long fallback_fits = 0;   // Algorithm 1 fell back to the closest particle
   long long beyond_edge = 0;     // band values skipped: the cell lies off a particle curve's end
-  long long flipped = 0;         // inside values put outside: no neighbour held the region
+  long long capped = 0;          // gas inside values bounded by the last step's indicator
   long long reseeded_cells = 0;  // (cell, region) pairs refilled
   long long removed = 0;         // particles removed as too close to a neighbour
   long long lost = 0;            // particles that left their region's band and were dropped
