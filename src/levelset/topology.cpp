@@ -431,13 +431,20 @@ void count_particles_of_own_region(const Grid& grid, Vec chi, const Particles& p
 // of a particle curve, not because r is gone) the other region needs its own phi to put the
 // cell inside it: ahead of the single vortex's tail the ambient's cells went to the slotless
 // liquid, a blob of 100 cells in 5 steps. Between gas regions (films) the rule stays as it
-// was: with it, the four bubbles' energy doubled by t = 1.5 s. No particle is touched.
+// was: with it, the four bubbles' energy doubled by t = 1.5 s. But a gas region takes a stale
+// cell of another gas region only where its own level set reaches the cell: the ambient's
+// cells over r_N from its particles hold no slot of it and are all unbound, and where a film
+// had lost the ambient's particles a bubble took 400-600 of them a step (3D four bubbles at
+// 32^3 from t = 1.25 s, 1.8 times its volume by t = 1.3 s). No particle is touched.
 long long dissolve_unbound_cells(const Grid& grid, const CellWalker& walk,
                                  const TrackingParameters& tracking, Vec chi,
                                  RegionalLevelSets& level_sets, const Particles& particles,
                                  const RegionTable& regions) {
   auto same_phase = [&](long a, long b) {
     return has_phase(regions, b, regions[static_cast<size_t>(a)].phase);
+  };
+  auto gas_between = [&](long a, long b) {
+    return has_phase(regions, a, Phase::gas) && has_phase(regions, b, Phase::gas);
   };
   const DM dm = grid.cell_dm();
   const PetscInt n = walk.count();
@@ -542,7 +549,8 @@ long long dissolve_unbound_cells(const Grid& grid, const CellWalker& walk,
           const bool has_phi =
               find_regional_phi(&slots[c * kSlotDofs], static_cast<int>(region), &phi);
           if (region == own || (has_phi && phi > 0.0) ||
-              (!has_phi && PetscRealPart(near[c]) > 0.0 && !same_phase(own, region)))
+              (!has_phi && PetscRealPart(near[c]) > 0.0 && !same_phase(own, region)) ||
+              (!has_phi && gas_between(own, region)))
             continue;
           if (count > most) best = region, most = count;
         }
