@@ -224,7 +224,8 @@ void Simulation::track_interfaces() {
   // 4.2.2: regional level sets from MLS fits (halo copies for fits near rank borders).
   MLSLS_CALL(PetscLogStagePush(stage_particles_to_grid_));
   exchange_->exchange_halo(particles_, tracking_halo_width(*grid_, t));
-  tracking_stats_ = particles_to_grid(*grid_, t, particles_, regions_, *level_sets_, chi_, phi_);
+  tracking_stats_ = particles_to_grid(*grid_, t, particles_, regions_, parameters_.cfl,
+                                      *level_sets_, chi_, phi_);
   check_finite("particles_to_grid");
   MLSLS_CALL(PetscLogStagePop());
   stage_seconds_.particles_to_grid += MPI_Wtime() - start;

@@ -176,7 +176,6 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
   PetscCall(
       PetscOptionsInt("-max_steps", "Step limit", nullptr, p.max_steps, &p.max_steps, nullptr));
   PetscCall(PetscOptionsReal("-cfl", "Advection CFL number", nullptr, p.cfl, &p.cfl, nullptr));
-  p.tracking.step_travel = p.cfl;
   PetscCall(
       PetscOptionsReal("-max_dt", "Largest time step (s)", nullptr, p.max_dt, &p.max_dt, nullptr));
   // Physics.

@@ -2,6 +2,7 @@
 // region's particles (Algorithm 1), the overlap/vacuum correction of Losasso et al. (subtract
 // the mean of the two smallest phi_i), phi_G = min_i phi_i and chi_G = argmin_i phi_i.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -40,11 +41,7 @@ class Neighbourhood {
   // include_self) that holds a region.
   template <typename F>
   void visit(size_t c, bool include_self, F f) const {
-    const CellRange& owned = grid_.owned();
-    const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];
-    const PetscInt i = owned.begin[0] + static_cast<PetscInt>(c) % nx,
-                   j = owned.begin[1] + (static_cast<PetscInt>(c) / nx) % ny,
-                   k = owned.begin[2] + static_cast<PetscInt>(c) / (nx * ny);
+    const auto [i, j, k] = cell_of(c);
     const int reach_z = grid_.dim() == 3 ? 1 : 0;
     for (int dk = -reach_z; dk <= reach_z; ++dk)
       for (int dj = -1; dj <= 1; ++dj)
@@ -62,11 +59,7 @@ class Neighbourhood {
 
   // The region of owned cell c itself (-1 for none).
   double at(size_t c) const {
-    const CellRange& owned = grid_.owned();
-    const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];
-    const PetscInt i = owned.begin[0] + static_cast<PetscInt>(c) % nx,
-                   j = owned.begin[1] + (static_cast<PetscInt>(c) / nx) % ny,
-                   k = owned.begin[2] + static_cast<PetscInt>(c) / (nx * ny);
+    const auto [i, j, k] = cell_of(c);
     return PetscRealPart(copy_.values()[box_.index(i, j, k)]);
   }
 
@@ -78,6 +71,15 @@ class Neighbourhood {
   }
 
  private:
+  // Global (i, j, k) of owned cell c.
+  std::array<PetscInt, 3> cell_of(size_t c) const {
+    const CellRange& owned = grid_.owned();
+    const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];
+    const PetscInt n = static_cast<PetscInt>(c);
+    return {owned.begin[0] + n % nx, owned.begin[1] + (n / nx) % ny,
+            owned.begin[2] + n / (nx * ny)};
+  }
+
   const Grid& grid_;
   LocalCopy copy_;
   ArrayBox box_;
@@ -87,8 +89,8 @@ class Neighbourhood {
 template <int Dim>
 void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionSurfaces& surfaces,
                     const RegionTable& regions, int region, const Neighbourhood& previous,
-                    PetscScalar* slots,
-                    std::vector<int>& near_regions, Particles& particles, TrackingStats& stats) {
+                    double step_travel, PetscScalar* slots, std::vector<int>& near_regions,
+                    Particles& particles, TrackingStats& stats) {
   const Particles& sorted = surfaces.sorted();
   const size_t begin = surfaces.begin(region), end = surfaces.end(region);
   const double h = grid.h();
@@ -177,7 +179,7 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
     }
     const PetscInt local =
         ((k - owned.begin[2]) * ny + (j - owned.begin[1])) * nx + (i - owned.begin[0]);
-    // Interfaces move at most t.step_travel cells a step (the CFL number), so a gas region's
+    // Interfaces move at most step_travel cells a step (the CFL number), so a gas region's
     // inside value at a cell that another gas region held before this step is at most that
     // deep, and at a cell none of whose 3^dim neighbourhood it held there is none: such
     // values come from the far sheet of a region thinner than the particle spacing. Where
@@ -189,14 +191,15 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
     // values keep the tail's end (putting them outside lost the vortex 1.3% of its area
     // instead of 0.9%).
     double phi_i = sample.signed_distance;
-    if (phi_i < 0.0 && has_phase(regions, region, Phase::gas)) {
-      const long before = std::lround(previous.at(local));
-      if (before != region && has_phase(regions, before, Phase::gas)) {
-        const double deepest = previous.contains(local, region) ? -t.step_travel * h : 0.0;
-        if (phi_i < deepest) {
-          phi_i = deepest < 0.0 ? deepest : -phi_i;
-          ++stats.capped;
-        }
+    const long before = std::lround(previous.at(local));
+    if (phi_i < 0.0 && before != region && has_phase(regions, region, Phase::gas) &&
+        has_phase(regions, before, Phase::gas)) {
+      if (!previous.contains(local, region)) {
+        phi_i = -phi_i;
+        ++stats.capped;
+      } else if (phi_i < -step_travel * h) {
+        phi_i = -step_travel * h;
+        ++stats.capped;
       }
     }
     insert_slot(&slots[local * kSlotDofs], slot_count, region, phi_i);
@@ -313,8 +316,8 @@ void erode_stale_interior(const Grid& grid, Vec chi, const std::vector<unsigned 
 }  // namespace
 
 TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, Particles& particles,
-                                const RegionTable& regions, RegionalLevelSets& level_sets, Vec chi,
-                                Vec phi) {
+                                const RegionTable& regions, double step_travel,
+                                RegionalLevelSets& level_sets, Vec chi, Vec phi) {
   TrackingStats stats;
   const int region_count = static_cast<int>(regions.size());
   // A canonical order (region, id) makes every fit independent of the rank count.
@@ -332,11 +335,11 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
   for (int region = 0; region < region_count; ++region) {
     if (!surfaces.has_particles(region)) continue;
     if (grid.dim() == 2)
-      region_to_grid<2>(grid, t, surfaces, regions, region, previous, slots, near_regions,
-                        particles, stats);
+      region_to_grid<2>(grid, t, surfaces, regions, region, previous, step_travel, slots,
+                        near_regions, particles, stats);
     else
-      region_to_grid<3>(grid, t, surfaces, regions, region, previous, slots, near_regions,
-                        particles, stats);
+      region_to_grid<3>(grid, t, surfaces, regions, region, previous, step_travel, slots,
+                        near_regions, particles, stats);
   }
 
   // Correction, phi_G and chi_G per cell.

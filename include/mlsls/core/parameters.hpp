@@ -65,8 +65,6 @@ struct TrackingParameters {
   // Pieces split off a region (paper 4.2.4) with an equivalent radius below this (cells) join
   // the region around them instead of becoming regions of their own (topology.hpp).
   double min_fragment_radius = 2.5;
-  // Most cells an interface moves in one step: the CFL number (-cfl), set with it.
-  double step_travel = 0.5;
 };
 
 struct Parameters {

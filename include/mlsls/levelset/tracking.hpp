@@ -78,10 +78,13 @@ void advect_particles(const Grid& grid, Vec face_velocity, double dt, Particles&
 // Rebuilds the regional level sets from the particles (owned + halo) by Algorithm 1 in the
 // band, corrects overlap and vacuum, and sets phi_G = min_i phi_i and chi_G = argmin in the
 // band. Cells outside every band keep chi and get phi_G = -band (redistanced afterwards).
-// Owned particles get the normal of their region's MLS surface at their foot.
+// Owned particles get the normal of their region's MLS surface at their foot. step_travel:
+// the most cells an interface moved this step (the CFL number), which bounds how deep a gas
+// region's values reach into cells it did not hold (see the file).
 TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& tracking,
                                 Particles& particles, const RegionTable& regions,
-                                RegionalLevelSets& level_sets, Vec chi, Vec phi);
+                                double step_travel, RegionalLevelSets& level_sets, Vec chi,
+                                Vec phi);
 
 // Moves particles onto the corrected phi_i = 0 (eq. 4, see the file), reseeds
 // thin cells and removes crowded particles (paper 4.2.3). Leaves owned particles only.
