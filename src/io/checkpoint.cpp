@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 
 #include "mlsls/core/error.hpp"
 
@@ -127,6 +128,12 @@ void write_checkpoint(const Grid& grid, const std::string& dir, const Checkpoint
   MLSLS_CALL(PetscViewerHDF5WriteAttribute(viewer, "/", "dt", PETSC_DOUBLE, &state.dt));
   for (Vec v : state.grid_fields) MLSLS_CALL(VecView(v, viewer));
   write_array(grid.comm(), viewer, "regions", state.regions->pack());
+  // Each region's origin ("bubble 2", "split from region 0"), one line each, so the
+  // restarted run's messages name regions as the first run did.
+  std::string origins;
+  for (const Region& row : state.regions->rows()) origins += row.origin + "\n";
+  MLSLS_CALL(
+      PetscViewerHDF5WriteAttribute(viewer, "/", "region_origins", PETSC_STRING, origins.c_str()));
   std::vector<double> outputs;
   for (const OutputRecord& r : *state.field_outputs) {
     outputs.push_back(static_cast<double>(r.step));
@@ -183,6 +190,18 @@ void read_checkpoint(const Grid& grid, const std::string& path, CheckpointState&
   MLSLS_CALL(PetscViewerHDF5ReadAttribute(viewer, "/", "dt", PETSC_DOUBLE, nullptr, &state.dt));
   for (Vec v : state.grid_fields) MLSLS_CALL(VecLoad(v, viewer));
   state.regions->unpack(read_array(grid.comm(), viewer, "regions"));
+  PetscBool has_origins = PETSC_FALSE;  // checkpoints before 2026-12-22 have none
+  MLSLS_CALL(PetscViewerHDF5HasAttribute(viewer, "/", "region_origins", &has_origins));
+  if (has_origins) {
+    char* origins = nullptr;
+    MLSLS_CALL(
+        PetscViewerHDF5ReadAttribute(viewer, "/", "region_origins", PETSC_STRING, nullptr, &origins));
+    std::istringstream lines(origins);
+    MLSLS_CALL(PetscFree(origins));
+    std::string line;
+    for (Region& row : state.regions->rows())
+      if (std::getline(lines, line)) row.origin = line;
+  }
   const std::vector<double> outputs = read_array(grid.comm(), viewer, "field_outputs");
   state.field_outputs->clear();
   for (size_t i = 0; i + 1 < outputs.size(); i += 2)

@@ -15,6 +15,7 @@ const char* kScene =
 
 struct Snapshot {
   std::vector<double> chi, phi, velocity;
+  std::vector<std::string> origins;  // the regions' names in messages
   double time = 0;
   PetscInt step = 0;
 };
@@ -25,9 +26,13 @@ Snapshot run(const std::string& options) {
   simulation.initialize();
   simulation.run();
   const Grid& g = simulation.grid();
+  std::vector<std::string> origins;
+  for (const Region& row : simulation.regions().rows()) origins.push_back(row.origin);
   return {testing::gather_natural(g.cell_dm(), simulation.chi()),
           testing::gather_natural(g.cell_dm(), simulation.phi()),
-          testing::gather_natural(g.face_dm(), simulation.face_velocity()), simulation.time(),
+          testing::gather_natural(g.face_dm(), simulation.face_velocity()),
+          origins,
+          simulation.time(),
           simulation.step_index()};
 }
 
@@ -45,6 +50,8 @@ TEST(Checkpoint, RestartContinuesAsIfNeverStopped) {
   EXPECT_EQ(straight.velocity, resumed.velocity);
   EXPECT_EQ(straight.chi, resumed.chi);
   EXPECT_EQ(straight.phi, resumed.phi);
+  ASSERT_GE(resumed.origins.size(), 2u);
+  EXPECT_EQ(straight.origins, resumed.origins);
 }
 
 TEST(Checkpoint, BadRestartFilesAreInputErrors) {
