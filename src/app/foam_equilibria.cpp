@@ -13,16 +13,13 @@ namespace mlsls {
 
 namespace {
 
-// Steps to the end time, handing `sample` the simulation every sample_every steps from
-// t_average on.
+// Runs to the end time (progress lines, outputs and checkpoints as the options ask), handing
+// `sample` the simulation every sample_every steps from t_average on.
 template <class Sample>
-void step_and_sample(Simulation& simulation, double end, const FoamTimes& times, Sample sample) {
-  while (simulation.time() < end * (1 - 1e-12)) {
-    simulation.step();
-    if (simulation.time() < times.average || simulation.step_index() % times.sample_every != 0)
-      continue;
-    sample(simulation);
-  }
+void run_and_sample(Simulation& simulation, const FoamTimes& times, Sample sample) {
+  simulation.run([&](Simulation& s) {
+    if (s.time() >= times.average && s.step_index() % times.sample_every == 0) sample(s);
+  });
 }
 
 // The films' junction angles of a snapshot: 2D junctions or 3D border samples.
@@ -37,10 +34,9 @@ void add_junctions(Simulation& simulation, SettledFoam& result) {
   }
 }
 
-// Every bubble's |volume / target - 1| at the end (run() at the end time writes the final
-// output, which refreshes the region table).
-double worst_volume_drift(Simulation& simulation) {
-  simulation.run();
+// Every bubble's |volume / target - 1| at the end (run()'s final output refreshed the region
+// table).
+double worst_volume_drift(const Simulation& simulation) {
   double worst = 0.0;
   for (size_t r = 1; r < simulation.regions().size(); ++r)
     worst = std::max(worst, std::fabs(simulation.regions()[r].volume /
@@ -74,8 +70,7 @@ SettledFoam settle_four_bubbles(const CaseParameters& make, const FoamTimes& tim
   Simulation settling(PETSC_COMM_WORLD, p);
   settling.initialize();
   result.h = settling.grid().h();
-  step_and_sample(settling, p.end_time, times,
-                  [&](Simulation& simulation) { add_junctions(simulation, result); });
+  run_and_sample(settling, times, [&](Simulation& simulation) { add_junctions(simulation, result); });
   result.worst_volume_drift = worst_volume_drift(settling);
   result.steps = settling.step_index();
   result.seconds = MPI_Wtime() - start;
@@ -92,7 +87,7 @@ SettledFoam settle_double_bubble(const CaseParameters& make, const FoamTimes& ti
   simulation.initialize();
   result.h = simulation.grid().h();
   int samples = 0;
-  step_and_sample(simulation, p.end_time, times, [&](Simulation& simulation) {
+  run_and_sample(simulation, times, [&](Simulation& simulation) {
     double k1 = 0.0, k2 = 0.0, k3 = 0.0;  // the outer films of bubbles 1 and 2, the wall
     if (simulation.grid().dim() == 2) {
       const InterfaceSnapshot s =

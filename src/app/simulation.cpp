@@ -391,7 +391,7 @@ void Simulation::restore_good_state() {
   step_ = good_.step;
 }
 
-void Simulation::run() {
+void Simulation::run(const std::function<void(Simulation&)>& after_each_step) {
   if (!evolves()) {
     PetscPrintf(comm_,
                 "mlsls: no enabled stage evolves this scene (-flow 0 and no -prescribed_velocity); "
@@ -435,6 +435,7 @@ void Simulation::run() {
                 wall,
                 per_step * std::max(0.0, steps_left));
     const bool last = !(time_ < p.end_time - end_tolerance && step_ < p.max_steps);
+    if (after_each_step) after_each_step(*this);
     if (bubble_csv_) bubble_csv_->append(step_, time_, gas_body());
     if ((p.output_every > 0 && step_ % p.output_every == 0) || last) write_output();
     if ((p.checkpoint_every > 0 && step_ % p.checkpoint_every == 0) || last) write_checkpoint_now();

@@ -73,16 +73,14 @@ Result run_case(long which, long n, const RisingBubbleBenchOptions& options, int
   const Reference ref = reference_of(which);
   const double volume0 = simulation.gas_body().volume;
   double y = 0, volume = volume0;
-  while (simulation.time() < p.end_time * (1 - 1e-12)) {
-    simulation.step();
-    const GasBody body = simulation.gas_body();
-    if (body.circularity < r.c_min) r.c_min = body.circularity, r.t_c_min = simulation.time();
-    if (body.velocity[1] > r.v_max && simulation.time() <= ref.v_window)
-      r.v_max = body.velocity[1], r.t_v_max = simulation.time();
+  simulation.run([&](Simulation& s) {
+    const GasBody body = s.gas_body();
+    if (body.circularity < r.c_min) r.c_min = body.circularity, r.t_c_min = s.time();
+    if (body.velocity[1] > r.v_max && s.time() <= ref.v_window)
+      r.v_max = body.velocity[1], r.t_v_max = s.time();
     y = body.centroid[1];
     volume = body.volume;
-  }
-  simulation.write_output();
+  });
   r.steps = static_cast<long>(simulation.step_index());
   r.y_end = y;
   r.volume_drift = volume / volume0 - 1.0;

@@ -141,17 +141,13 @@ void run_case(const CaseRun& run, int ranks, std::FILE* out, Row& row) {
   const double difference_t0 = total_symmetric_difference(simulation, p, scene, 0.0);
   const double sharp_t0 = total_sharp_volume(simulation, p, scene);
   long long worst_vacuum = 0, worst_overlap = 0, lost = 0, disagreeing = 0;
-  while (simulation.time() < p.end_time * (1 - 1e-12) && simulation.step_index() < p.max_steps) {
-    simulation.step();
-    const TrackingStats& s = simulation.tracking_stats();
+  simulation.run([&](Simulation& stepped) {  // its final output refreshes the region table
+    const TrackingStats& s = stepped.tracking_stats();
     worst_vacuum = std::max(worst_vacuum, s.vacuum_cells);
     worst_overlap = std::max(worst_overlap, s.overlap_cells);
     lost += s.lost;
     disagreeing += s.disagreeing;
-    if (p.output_every > 0 && simulation.step_index() % p.output_every == 0)
-      simulation.write_output();
-  }
-  simulation.write_output();  // the last step's, which refreshes the region table
+  });
   const std::vector<Region>& final_rows = simulation.regions().rows();
   // Each scene region's volume now: its own and that of the pieces split from it (paper
   // 4.2.4), wherever they went.

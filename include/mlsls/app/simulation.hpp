@@ -4,6 +4,7 @@
 
 #include <petscvec.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -45,8 +46,11 @@ class Simulation {
 
   // Builds the scene, or loads the checkpoint of -restart; writes the initial output.
   void initialize();
-  // Steps until the end time or the step limit; writes outputs and the final checkpoint.
-  void run();
+  // Steps until the end time or the step limit, printing a progress line each step; writes
+  // outputs and checkpoints as the options ask and the final ones, and on a failed step the
+  // last good state. `after_each_step` (collective, optional) sees each step before its
+  // outputs: the benchmarks' and equilibria's measurements.
+  void run(const std::function<void(Simulation&)>& after_each_step = nullptr);
   // One time step of the pipeline.
   void step();
   // Writes the fields, particles, surfaces and region rows of the current step and refreshes
