@@ -1,6 +1,7 @@
 #include "mlsls/grid/regions.hpp"
 
 #include <cmath>
+#include <sstream>
 
 #include "mlsls/core/error.hpp"
 
@@ -115,6 +116,19 @@ void RegionTable::unpack(const std::vector<double>& values) {
     row.parent = static_cast<PetscInt>(std::lround(f[12]));
     row.origin = row.parent >= 0 ? "split from region " + std::to_string(row.parent) : "checkpoint";
   }
+}
+
+std::string RegionTable::pack_origins() const {
+  std::string lines;
+  for (const Region& row : rows_) lines += row.origin + "\n";
+  return lines;
+}
+
+void RegionTable::unpack_origins(const std::string& lines) {
+  std::istringstream in(lines);
+  std::string line;
+  for (Region& row : rows_)
+    if (std::getline(in, line)) row.origin = line;
 }
 
 long runaway_region(const RegionTable& regions, double factor, double min_volume) {

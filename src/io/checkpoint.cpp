@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 
 #include "mlsls/core/error.hpp"
 
@@ -128,10 +127,7 @@ void write_checkpoint(const Grid& grid, const std::string& dir, const Checkpoint
   MLSLS_CALL(PetscViewerHDF5WriteAttribute(viewer, "/", "dt", PETSC_DOUBLE, &state.dt));
   for (Vec v : state.grid_fields) MLSLS_CALL(VecView(v, viewer));
   write_array(grid.comm(), viewer, "regions", state.regions->pack());
-  // Each region's origin ("bubble 2", "split from region 0"), one line each, so the
-  // restarted run's messages name regions as the first run did.
-  std::string origins;
-  for (const Region& row : state.regions->rows()) origins += row.origin + "\n";
+  const std::string origins = state.regions->pack_origins();
   MLSLS_CALL(
       PetscViewerHDF5WriteAttribute(viewer, "/", "region_origins", PETSC_STRING, origins.c_str()));
   std::vector<double> outputs;
@@ -196,11 +192,8 @@ void read_checkpoint(const Grid& grid, const std::string& path, CheckpointState&
     char* origins = nullptr;
     MLSLS_CALL(
         PetscViewerHDF5ReadAttribute(viewer, "/", "region_origins", PETSC_STRING, nullptr, &origins));
-    std::istringstream lines(origins);
+    state.regions->unpack_origins(origins);
     MLSLS_CALL(PetscFree(origins));
-    std::string line;
-    for (Region& row : state.regions->rows())
-      if (std::getline(lines, line)) row.origin = line;
   }
   const std::vector<double> outputs = read_array(grid.comm(), viewer, "field_outputs");
   state.field_outputs->clear();

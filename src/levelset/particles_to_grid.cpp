@@ -191,9 +191,9 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
     // values keep the tail's end (putting them outside lost the vortex 1.3% of its area
     // instead of 0.9%).
     double phi_i = sample.signed_distance;
-    const long before = std::lround(previous.at(local));
-    if (phi_i < 0.0 && before != region && has_phase(regions, region, Phase::gas) &&
-        has_phase(regions, before, Phase::gas)) {
+    const bool gas_inside = phi_i < 0.0 && has_phase(regions, region, Phase::gas);
+    const long before = gas_inside ? std::lround(previous.at(local)) : region;  // only then
+    if (before != region && has_phase(regions, before, Phase::gas)) {
       if (!previous.contains(local, region)) {
         phi_i = -phi_i;
         ++stats.capped;

@@ -55,6 +55,10 @@ class RegionTable {
   static constexpr int kFieldsPerRegion = 13;
   std::vector<double> pack() const;
   void unpack(const std::vector<double>& values);
+  // The regions' origins, one line each (pack() holds numbers only), and their inverse:
+  // a restarted run names its regions as the first run did.
+  std::string pack_origins() const;
+  void unpack_origins(const std::string& lines);
 
  private:
   std::vector<Region> rows_;
