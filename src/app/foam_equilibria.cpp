@@ -63,8 +63,14 @@ SettledFoam settle_four_bubbles(const CaseParameters& make, const FoamTimes& tim
                   static_cast<long long>(collision.step_index()));
     checkpoint = p.output_dir + name;
   }
-  char extra[128];
-  std::snprintf(extra, sizeof extra, "-gas_viscosity %.17g -end_time %.17g -restart ",
+  // At rest the films take the shape their curvature fits say: the fits' own bias on
+  // circles and spheres (flow/surface_tension.hpp) moves the equilibrium, so the settle
+  // takes it off as the double bubbles' inputs do (the collision keeps it: without it the
+  // inviscid collision falls apart). 2D, 128^2, 2 ranks: worst averaged angle 1.08% off 120
+  // degrees with it, 2.07% without (the ambient's angles at the outer junctions ~1.7% short).
+  char extra[160];
+  std::snprintf(extra, sizeof extra,
+                "-gas_viscosity %.17g -curvature_remove_fit_bias 1 -end_time %.17g -restart ",
                 times.settling_viscosity, times.end);
   const Parameters p = make(extra + checkpoint);
   Simulation settling(PETSC_COMM_WORLD, p);

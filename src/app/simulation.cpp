@@ -240,6 +240,7 @@ void Simulation::track_interfaces() {
   tracking_stats_.lost = correction.lost;
   tracking_stats_.disagreeing = correction.disagreeing;
   tracking_stats_.subcell = correction.subcell;
+  tracking_stats_.inverted = correction.inverted;
   // With -flow each particle then moves to the foot of its region's MLS surface. Without it,
   // the roughness below the fits' scale (2 cells) that advection and reseeding leave is seen
   // by no fit, so nothing restores it: in the inviscid mode-2 drop it grew to 0.04 h RMS
@@ -279,9 +280,10 @@ void Simulation::track_interfaces() {
         comm_,
         "  tracking: band %lld  overlap %lld  vacuum %lld  fallback %lld  beyond_edge %lld  "
         "capped %lld  reseeded %lld  removed %lld  lost %lld  disagreeing %lld  subcell %lld  "
-        "unbound %lld  settle %d passes (last %.1e h)\n",
+        "inverted %lld  unbound %lld  settle %d passes (last %.1e h)\n",
         s.band_cells, s.overlap_cells, s.vacuum_cells, s.fallback_fits, s.beyond_edge, s.capped,
-        s.reseeded_cells, s.removed, s.lost, s.disagreeing, s.subcell, topology.unbound_cells,
+        s.reseeded_cells, s.removed, s.lost, s.disagreeing, s.subcell, s.inverted,
+        topology.unbound_cells,
         s.settle_passes, s.settle_rms);
   }
 }

@@ -107,6 +107,24 @@ struct StencilVerdict {
   bool seen = false;
 };
 
+// Whether the region's corrected level set puts the point a cell behind particle p (x - h n)
+// outside the region: the particle's inside is not its region's. That is where a film
+// between two bubbles closes: the ambient's two sheets in the gap meet and cross, and the
+// sheet that crossed lies on the far bubble's side, facing away from it. From there its
+// particles made that bubble's cells within the band read as inside the ambient (the cap in
+// particles_to_grid held 300-800 such cells a step), the ambient's reseeding kept the sheet
+// alive, and even at rest (zero velocity, 40^3 four bubbles from t = 0.46 s) the bubbles
+// lost 0.6% of their volume a step to the ambient at their borders. A gas sheet thinner than
+// a cell reads the same and goes as well: the grid cannot hold it. Undecided (kept) where
+// the point's stencil leaves the region's band.
+bool faces_away_from_region(const SlotView& view, int region, const double x[3],
+                            const std::array<std::vector<double>, 3>& normal, size_t p) {
+  double behind[3] = {x[0], x[1], x[2]};
+  for (int d = 0; d < view.dim; ++d) behind[d] -= view.h * normal[d][p];
+  double phi = 0.0, gradient[3];
+  return interpolate_regional_phi(view, region, behind, &phi, gradient) && phi > 0.0;
+}
+
 // Both verdicts in one walk over the 2^dim corners.
 StencilVerdict stencil_verdict(const SlotView& view, int region, const double x[3],
                                const RegionTable& regions) {
@@ -276,6 +294,12 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
       ++stats.lost;
       continue;
     }
+    if (has_phase(regions, particles.region[p], Phase::gas) &&
+        faces_away_from_region(view, particles.region[p], x, particles.normal, p)) {
+      keep[p] = 0;
+      ++stats.inverted;
+      continue;
+    }
     if (!stencil.seen) {
       // A filament (or gap) thinner than a cell: the grid corrects the particles (paper
       // 4.2.3), so the region gives up what its level set cannot hold.
@@ -358,15 +382,16 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
   stats.removed = grid.dim() == 2 ? remove_crowded<2>(grid, t, particles, region_count)
                                   : remove_crowded<3>(grid, t, particles, region_count);
   stats.particles = static_cast<long long>(particles.owned);
-  long long counts[6] = {stats.particles, stats.reseeded_cells, stats.removed,
-                         stats.lost,      stats.disagreeing,    stats.subcell};
-  MPI_Allreduce(MPI_IN_PLACE, counts, 6, MPI_LONG_LONG, MPI_SUM, grid.comm());
+  long long counts[7] = {stats.particles, stats.reseeded_cells, stats.removed, stats.lost,
+                         stats.disagreeing, stats.subcell, stats.inverted};
+  MPI_Allreduce(MPI_IN_PLACE, counts, 7, MPI_LONG_LONG, MPI_SUM, grid.comm());
   stats.particles = counts[0];
   stats.reseeded_cells = counts[1];
   stats.removed = counts[2];
   stats.lost = counts[3];
   stats.disagreeing = counts[4];
   stats.subcell = counts[5];
+  stats.inverted = counts[6];
   return stats;
 }
 

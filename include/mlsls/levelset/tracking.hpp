@@ -31,6 +31,8 @@ struct TrackingStats {
   long long lost = 0;            // particles that left their region's band and were dropped
   long long disagreeing = 0;     // particles dropped where two regions disagree by over h/2
   long long subcell = 0;         // particles dropped on a feature thinner than a cell
+  long long inverted = 0;        // gas particles dropped whose inside their region's phi_i
+                                 // puts outside (a crossed sheet of a closing film)
   int settle_passes = 0;         // passes of the step's settle onto the MLS surfaces
   double settle_rms = 0.0;       // RMS distance its last pass moved the particles (cells)
 };
