@@ -66,8 +66,8 @@ SettledFoam settle_four_bubbles(const CaseParameters& make, const FoamTimes& tim
   // At rest the films take the shape their curvature fits say: the fits' own bias on
   // circles and spheres (flow/surface_tension.hpp) moves the equilibrium, so the settle
   // takes it off as the double bubbles' inputs do (the collision keeps it: without it the
-  // inviscid collision falls apart). 2D, 128^2, 2 ranks: worst averaged angle 1.08% off 120
-  // degrees with it, 2.07% without (the ambient's angles at the outer junctions ~1.7% short).
+  // inviscid collision falls apart). test_foam, 128^2, 1 and 2 ranks: worst averaged angle
+  // 0.98% off 120 degrees with it, 2.07% without (the ambient's outer angles ~1.7% short).
   char extra[160];
   std::snprintf(extra, sizeof extra,
                 "-gas_viscosity %.17g -curvature_remove_fit_bias 1 -end_time %.17g -restart ",

@@ -118,9 +118,9 @@ struct StencilVerdict {
 // a cell reads the same and goes as well: the grid cannot hold it. Undecided (kept) where
 // the point's stencil leaves the region's band.
 bool faces_away_from_region(const SlotView& view, int region, const double x[3],
-                            const std::array<std::vector<double>, 3>& normal, size_t p) {
+                            const double n[3]) {
   double behind[3] = {x[0], x[1], x[2]};
-  for (int d = 0; d < view.dim; ++d) behind[d] -= view.h * normal[d][p];
+  for (int d = 0; d < view.dim; ++d) behind[d] -= view.h * n[d];
   double phi = 0.0, gradient[3];
   return interpolate_regional_phi(view, region, behind, &phi, gradient) && phi > 0.0;
 }
@@ -294,8 +294,9 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
       ++stats.lost;
       continue;
     }
+    const double n[3] = {particles.normal[0][p], particles.normal[1][p], particles.normal[2][p]};
     if (has_phase(regions, particles.region[p], Phase::gas) &&
-        faces_away_from_region(view, particles.region[p], x, particles.normal, p)) {
+        faces_away_from_region(view, particles.region[p], x, n)) {
       keep[p] = 0;
       ++stats.inverted;
       continue;
