@@ -104,7 +104,8 @@ const char* const kNumericOptions[] = {"-dim",
                                        "-tracking_remove_radius",
                                        "-tracking_settle_passes",
                                        "-tracking_settle_tolerance",
-                                       "-tracking_min_fragment_radius"};
+                                       "-tracking_min_fragment_radius",
+                                       "-tracking_min_pocket_radius"};
 
 void check_numeric_values() {
   for (const char* name : kNumericOptions) {
@@ -394,6 +395,11 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
         "A piece split off a region joins the region around it below this equivalent radius "
         "(cells; 0: every piece becomes a region)",
         nullptr, t.min_fragment_radius, &t.min_fragment_radius, nullptr));
+    PetscCall(PetscOptionsReal(
+        "-tracking_min_pocket_radius",
+        "A gas piece that films bound (an ambient pocket that bubbles closed around) drains "
+        "into the region around it below this equivalent radius (cells; 0: it stays)",
+        nullptr, t.min_pocket_radius, &t.min_pocket_radius, nullptr));
   }
   // Output and restart.
   {
@@ -499,6 +505,9 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   require(p.tracking.min_fragment_radius >= 0.0 && p.tracking.min_fragment_radius <= 10.0,
           "-tracking_min_fragment_radius: must lie in [0, 10] cells, got " +
               std::to_string(p.tracking.min_fragment_radius));
+  require(p.tracking.min_pocket_radius >= 0.0 && p.tracking.min_pocket_radius <= 10.0,
+          "-tracking_min_pocket_radius: must lie in [0, 10] cells, got " +
+              std::to_string(p.tracking.min_pocket_radius));
   require(p.curvature_mls_radius >= 1.0 && p.curvature_mls_radius <= 6.0,
           "-curvature_mls_radius: must lie in [1, 6] cells, got " +
               std::to_string(p.curvature_mls_radius));

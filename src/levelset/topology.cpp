@@ -695,8 +695,11 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
     auto it = largest.find(region);
     if (it == largest.end() || cells > it->second.second) largest[region] = {id, cells};
   }
-  const double ball = grid.dim() == 2 ? kPi * std::pow(tracking.min_fragment_radius, 2)
-                                      : 4.0 / 3.0 * kPi * std::pow(tracking.min_fragment_radius, 3);
+  auto cells_of_ball = [&](double radius) {
+    return grid.dim() == 2 ? kPi * radius * radius : 4.0 / 3.0 * kPi * radius * radius * radius;
+  };
+  const double ball = cells_of_ball(tracking.min_fragment_radius);
+  const double pocket = cells_of_ball(tracking.min_pocket_radius);
   std::map<double, Fate> fates;  // label -> fate, pieces only
   for (const auto& [key, cells] : sizes) {
     const auto [id, region] = key;
@@ -709,11 +712,21 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
     fate.unbound = unbound(id);
     fate.absorbed = fate.unbound || static_cast<double>(cells) < ball;
     // A piece of a gas region that films bound (other gas regions around it, like the
-    // ambient pocket that four bubbles enclose) stays in its region: split off while the
-    // pinch was under way, the pocket and the ambient both claimed the sheet between them,
-    // the bubbles' particles there lost their stencils, and the four bubbles' energy rose
-    // 80% in 0.4 s (it decays 3% without the split). A gas piece in liquid still splits.
-    if (!fate.absorbed && bounds.count({id, 2}) > 0) continue;
+    // ambient pocket that four bubbles enclose) does not split: split off while the pinch
+    // was under way, the pocket and the ambient both claimed the sheet between them, the
+    // bubbles' particles there lost their stencils, and the four bubbles' energy rose 80% in
+    // 0.4 s (it decays 3% without the split). A gas piece in liquid still splits.
+    // Below -tracking_min_pocket_radius it drains into the region around it; above, it stays
+    // in its region. The films here are a cell thick, so colliding bubbles close them around
+    // the ambient between them sooner than soap films would, and trap a pocket that a real
+    // cluster drains through the gaps: the 3D four bubbles' centre, 75 cells (2.6 in radius)
+    // at 40^3 and 177 (3.5) at 48^3 when cut off. Kept, it sat in the cluster's centre with
+    // cusped edges, and the borders around it read 20-48 degrees at 40^3; drained into a
+    // bubble beside it, whose divergence control sheds the volume gained, the cluster
+    // settles to within 2.10% and 1.49% of 120 degrees at 40^3 and 48^3.
+    const bool film_bound = bounds.count({id, 2}) > 0;
+    if (film_bound && static_cast<double>(cells) < pocket) fate.absorbed = true;
+    if (!fate.absorbed && film_bound) continue;
     fates[id] = fate;
   }
   if (fates.empty()) {

@@ -117,6 +117,32 @@ TEST(Topology, GasPieceSplitsInLiquidButNotAmongFilms) {
   EXPECT_TRUE(in_gas.events.empty());
 }
 
+TEST(Topology, GasPieceAmongFilmsDrainsBelowThePocketRadius) {
+  // Strip 0.35 < x < 0.40 cut out of a gas bubble: the left cap (x < 0.35) is about 37
+  // cells, 3.4 in radius, above the fragment radius (2.5) and below the pocket radius (4.5).
+  // In liquid it becomes a bubble; among films it drains into the gas around it (the
+  // ambient), unless the pocket radius is 0. (The 0.4 cut above leaves 5.7 cells: it stays.)
+  const std::string cut = "-scene_sphere_cuts 0.35,0,0.4,1 -scene_sphere_phase gas ";
+  const Step in_liquid = one_step(cut + "-scene_ambient_phase liquid -output_dir " +
+                                  testing::scratch_directory("pocket_in_liquid"));
+  ASSERT_EQ(in_liquid.after.size(), 3u);
+  expect_one_event(in_liquid, TopologyEvent::Kind::split, 1, 2);
+  const Step in_gas = one_step(cut + "-scene_ambient_phase gas -output_dir " +
+                               testing::scratch_directory("pocket_in_gas"));
+  ASSERT_EQ(in_gas.after.size(), 2u);
+  expect_one_event(in_gas, TopologyEvent::Kind::absorbed, 1, 0);
+  if (!in_gas.events.empty()) {
+    const double cap = disk_area_between(0.0, 0.35);
+    EXPECT_NEAR(static_cast<double>(in_gas.events[0].cells) * kH * kH, cap, 0.25 * cap);
+  }
+  EXPECT_EQ(in_gas.after[1].target_volume, in_gas.before[1].target_volume);
+  EXPECT_GT(in_gas.lowest_x[1], 0.40 - kH);  // the cap's particles are gone
+  const Step kept = one_step(cut + "-scene_ambient_phase gas -tracking_min_pocket_radius 0 " +
+                             "-output_dir " + testing::scratch_directory("pocket_kept"));
+  EXPECT_EQ(kept.after.size(), 2u);
+  EXPECT_TRUE(kept.events.empty());
+}
+
 TEST(Topology, PieceTooSmallToResolveJoinsItsSurroundings) {
   // Strip 0.33 < x < 0.37 cut out: the left cap (x < 0.33, 1.9 cells wide, 17.5 cells)
   // lies below a fragment radius of 3 cells (28 cells) and joins the ambient region.

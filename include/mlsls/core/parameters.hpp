@@ -65,6 +65,10 @@ struct TrackingParameters {
   // Pieces split off a region (paper 4.2.4) with an equivalent radius below this (cells) join
   // the region around them instead of becoming regions of their own (topology.hpp).
   double min_fragment_radius = 2.5;
+  // Gas pieces that films bound (other gas regions around them: the ambient pocket that
+  // colliding bubbles close around) drain into the region around them below this equivalent
+  // radius (cells), and stay in their region above it (topology.hpp).
+  double min_pocket_radius = 4.5;
 };
 
 struct Parameters {

@@ -8,6 +8,10 @@
 //     1/h, drives spurious pressure spikes) join the region around them instead, with their
 //     particles and those of the surrounding region's boundary next to them dropped. Target
 //     volumes stay: divergence control conserves each region's volume through the loss.
+//   - A gas piece that films bound (other gas regions around it: the ambient pocket that
+//     colliding bubbles close around) never becomes a region of its own. Below an equivalent
+//     radius of -tracking_min_pocket_radius cells (4.5) it drains into the region around it,
+//     as a fragment does; above it, it stays a piece of its region.
 //   - A piece that its own particles no longer bound (they were dropped, as on a filament
 //     thinner than a cell, while the cells beyond every band kept their region) joins the
 //     region around it too, whatever its size, unless it is its region's largest.
