@@ -75,6 +75,6 @@ target_compile_definitions(test_foam PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DI
 set_tests_properties(test_foam.np1 test_foam.np2 PROPERTIES TIMEOUT 1800)
 mlsls_add_mpi_test(test_foam_3d SOURCES validation/test_foam_3d.cpp RANKS 1 2)
 target_compile_definitions(test_foam_3d PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-set_tests_properties(test_foam_3d.np1 test_foam_3d.np2 PROPERTIES TIMEOUT 2400)
+set_tests_properties(test_foam_3d.np1 test_foam_3d.np2 PROPERTIES TIMEOUT 3600)
 # Two 3D bubbles meeting head-on keep their volumes (32^3, about 100 steps).
 mlsls_add_mpi_test(test_collision_3d SOURCES validation/test_collision_3d.cpp)
