@@ -716,8 +716,9 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
     // was under way, the pocket and the ambient both claimed the sheet between them, the
     // bubbles' particles there lost their stencils, and the four bubbles' energy rose 80% in
     // 0.4 s (it decays 3% without the split). A gas piece in liquid still splits.
-    // Below -tracking_min_pocket_radius it drains into the region around it; above, it stays
-    // in its region. The films here are a cell thick, so colliding bubbles close them around
+    // Below -tracking_min_pocket_radius (an input's choice: the ambient between four disks
+    // touching from the start is no pocket to drain) it drains into the region around it;
+    // above, it stays in its region. The films here are a cell thick, so colliding bubbles close them around
     // the ambient between them sooner than soap films would, and trap a pocket that a real
     // cluster drains through the gaps: the 3D four bubbles' centre, 75 cells (2.6 in radius)
     // at 40^3 and 177 (3.5) at 48^3 when cut off. Kept, it sat in the cluster's centre with

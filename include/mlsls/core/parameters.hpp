@@ -67,8 +67,10 @@ struct TrackingParameters {
   double min_fragment_radius = 2.5;
   // Gas pieces that films bound (other gas regions around them: the ambient pocket that
   // colliding bubbles close around) drain into the region around them below this equivalent
-  // radius (cells), and stay in their region above it (topology.hpp).
-  double min_pocket_radius = 4.5;
+  // radius (cells), and stay in their region above it (topology.hpp). 0 (the default): they
+  // all stay, as the ambient between four disks touching from the start must (test_tracking);
+  // the 3D four bubbles' input sets 4.5.
+  double min_pocket_radius = 0.0;
 };
 
 struct Parameters {

@@ -10,8 +10,9 @@
 //     volumes stay: divergence control conserves each region's volume through the loss.
 //   - A gas piece that films bound (other gas regions around it: the ambient pocket that
 //     colliding bubbles close around) never becomes a region of its own. Below an equivalent
-//     radius of -tracking_min_pocket_radius cells (4.5) it drains into the region around it,
-//     as a fragment does; above it, it stays a piece of its region.
+//     radius of -tracking_min_pocket_radius cells (0 by default; 4.5 in the 3D four bubbles'
+//     input) it drains into the region around it, as a fragment does; above it, it stays a
+//     piece of its region.
 //   - A piece that its own particles no longer bound (they were dropped, as on a filament
 //     thinner than a cell, while the cells beyond every band kept their region) joins the
 //     region around it too, whatever its size, unless it is its region's largest.
