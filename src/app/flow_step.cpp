@@ -112,7 +112,8 @@ void Simulation::solve_flow() {
   }
   // Divergence control (Kim et al. 2007): each region's volume error x = (V - V0) / V0
   // drives a source div u = -(k_p x + k_i integral x dt) in its cells, a PI controller with
-  // Kim's gains k_p = 2.3 / (25 dt), k_i = (k_p / 8.4)^2; -volume_control_steps sets the 25
+  // Kim's gains k_p = 2.3 / (25 dt), k_i = (k_p / 8.4)^2; -volume_control_steps sets the 25,
+  // -volume_control_damping zeta in k_i = (k_p / (2 zeta))^2, Kim's zeta being 4.2
   // (parameters.hpp: what a slower control costs and saves). Their dt is not the last step cut
   // to -end_time (a sliver step's 1/dt gain turned the volume error into a velocity spike:
   // the oscillating drop's kinetic energy x14 in its last step of 2.4e-5 s), nor one the
@@ -121,7 +122,7 @@ void Simulation::solve_flow() {
   check_volume_runaway();
   const double gain_dt = std::max(dt_, control_dt_);
   const double k_p = p.volume_control_steps > 0.0 ? 2.3 / (p.volume_control_steps * gain_dt) : 0.0;
-  const double k_i = (k_p / 8.4) * (k_p / 8.4);
+  const double k_i = std::pow(k_p / (2.0 * p.volume_control_damping), 2);
   // The source moves a region's boundary by s V dt / A per step, at most s dt R / dim (a
   // sphere of the same volume has the least area A). It is held to h / 10 per step, the
   // particles' own correction cap (grid_to_particles), and the integral stops while it is

@@ -75,6 +75,7 @@ const char* const kNumericOptions[] = {"-dim",
                                        "-surface_tension",
                                        "-pressure_reuse_steps",
                                        "-volume_control_steps",
+                                       "-volume_control_damping",
                                        "-volume_runaway_factor",
                                        "-liquid_viscosity",
                                        "-gas_viscosity",
@@ -260,6 +261,11 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
                                "Response time of the divergence control that holds each "
                                "region's volume (steps; 0: off)",
                                nullptr, p.volume_control_steps, &p.volume_control_steps, nullptr));
+    PetscCall(PetscOptionsReal("-volume_control_damping",
+                               "Damping ratio of the divergence control's PI loop: "
+                               "k_i = (k_p / (2 zeta))^2 (Kim 2007: 4.2; 1: critical)",
+                               nullptr, p.volume_control_damping, &p.volume_control_damping,
+                               nullptr));
     PetscCall(PetscOptionsReal("-volume_runaway_factor",
                                "Stop the run when a region holds more than this many times its "
                                "target volume (0: no check)",
@@ -472,6 +478,9 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
               (p.volume_control_steps >= 5.0 && p.volume_control_steps <= 1e4),
           "-volume_control_steps: must be 0 (off) or lie in [5, 10000] steps, got " +
               std::to_string(p.volume_control_steps));
+  require(p.volume_control_damping >= 0.7 && p.volume_control_damping <= 20.0,
+          "-volume_control_damping: must lie in [0.7, 20], got " +
+              std::to_string(p.volume_control_damping));
   require(p.liquid_viscosity >= 0, "-liquid_viscosity: must be >= 0");
   require(p.gas_viscosity >= 0, "-gas_viscosity: must be >= 0");
   require(p.flow || (p.liquid_viscosity == 0 && p.gas_viscosity == 0),

@@ -718,13 +718,13 @@ TopologyStats evolve_topology(const Grid& grid, const TrackingParameters& tracki
     // 0.4 s (it decays 3% without the split). A gas piece in liquid still splits.
     // Below -tracking_min_pocket_radius (an input's choice: the ambient between four disks
     // touching from the start is no pocket to drain) it drains into the region around it;
-    // above, it stays in its region. The films here are a cell thick, so colliding bubbles close them around
-    // the ambient between them sooner than soap films would, and trap a pocket that a real
-    // cluster drains through the gaps: the 3D four bubbles' centre, 75 cells (2.6 in radius)
-    // at 40^3 and 177 (3.5) at 48^3 when cut off. Kept, it sat in the cluster's centre with
-    // cusped edges, and the borders around it read 20-48 degrees at 40^3; drained into a
-    // bubble beside it, whose divergence control sheds the volume gained, the cluster
-    // settles to within 2.10% and 1.49% of 120 degrees at 40^3 and 48^3.
+    // above, it stays in its region. The films here are a cell thick, so colliding bubbles
+    // close them around the ambient between them sooner than soap films would, and trap a
+    // pocket that a real cluster drains through the gaps: the 3D four bubbles' centre, 75
+    // cells (2.6 in radius) at 40^3 and 177 (3.5) at 48^3 when cut off. Kept, it sat in the
+    // cluster's centre with cusped edges, and the borders around it read 20-48 degrees at
+    // 40^3; drained into a bubble beside it, whose divergence control sheds the volume gained,
+    // the cluster settles to within 2.10% and 1.49% of 120 degrees at 40^3 and 48^3.
     const bool film_bound = bounds.count({id, 2}) > 0;
     if (film_bound && static_cast<double>(cells) < pocket) fate.absorbed = true;
     if (!fate.absorbed && film_bound) continue;

@@ -44,6 +44,8 @@ mlsls_cli_error(settle_tolerance_range "-tracking_settle_tolerance: must lie in 
                 -tracking_settle_tolerance -1)
 mlsls_cli_error(volume_control_range "-volume_control_steps: must be 0 \\(off\\) or lie in \\[5, 10000\\] steps"
                 -volume_control_steps 2)
+mlsls_cli_error(volume_control_damping_range "-volume_control_damping: must lie in \\[0.7, 20\\]"
+                -volume_control_damping 0.5)
 # PETSc's solve-time viewers of the pressure KSP are options like any other (KSPSolve reads
 # them after the check for unused options).
 add_test(NAME cli.pressure_converged_reason

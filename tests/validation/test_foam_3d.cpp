@@ -112,14 +112,16 @@ CaseParameters case_parameters(const std::string& options, const std::string& sc
 
 // The 3D unequal double bubble (validation/double_bubble_3d.opts, which takes the curvature
 // fits' own bias on spheres off) at h = 1/48, the small bubble 4.8 cells in radius, on the
-// input's box (1 rank here: 511 steps, 16 min). Measured: the wall's curvature -1.72% off the
-// caps' difference and the rim 1.32% off 120 degrees, within the 2% bars (with the bias,
-// -7.90% and 4.90%; at h = 1/64 -3.56% and 3.40%). The small bubble's volume reads +0.89% off
-// its target (+0.58% with the bias, +0.23% at 1/64 with it): the 0.1% bar is not met in 3D,
-// and 1.5% guards it here.
+// input's box (2 ranks here: 511 steps, 9 min; 1 rank 16 min). Measured: the wall's curvature
+// -1.34% off the caps' difference and the rim 1.36% off 120 degrees, within the 2% bars (with
+// the bias, -7.90% and 4.90%; at h = 1/64 -3.56% and 3.40%). The input's critically damped
+// divergence control (10 steps) holds the small bubble, 4.8 cells in radius, within 0.1% of
+// its target from t = 1 s, +0.097% at the end; Kim's gains (25 steps, damping 4.2) left it at
+// +0.89%, and 10 steps with Kim's damping at +0.23%. Twice the 0.1% bar guards it here.
 constexpr double kWallBar = 0.02;      // VALIDATION.md: within 2% of 1/r2 - 1/r1
 constexpr double kAngleBar = 0.02;     // VALIDATION.md: every angle within 2% of 120 degrees
-constexpr double kVolumeGuard3D = 0.015;
+constexpr double kVolumeGuard3D = 0.015;  // the 3D four bubbles (below): 0.46% measured
+constexpr double kDoubleBubbleVolumeGuard = 0.002;  // VALIDATION.md: 0.1% drift, twice
 
 TEST(DoubleBubble3D, UnequalWallCurvatureIsTheDifferenceOfTheBubbles) {
   const SettledFoam foam = settle_double_bubble(
@@ -143,7 +145,7 @@ TEST(DoubleBubble3D, UnequalWallCurvatureIsTheDifferenceOfTheBubbles) {
   EXPECT_EQ(foam.borders.entries().begin()->second.snapshots, foam.borders.snapshots());
   EXPECT_LT(foam.borders.worst_error(), kAngleBar);
   EXPECT_LT(std::fabs(wall_error), kWallBar);
-  EXPECT_LT(foam.worst_volume_drift, kVolumeGuard3D);
+  EXPECT_LT(foam.worst_volume_drift, kDoubleBubbleVolumeGuard);
 }
 
 // The 3D four bubbles (inputs/four_bubbles_3d.opts, a tetrahedron) at 32^3, each bubble 4.8

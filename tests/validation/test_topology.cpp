@@ -123,8 +123,8 @@ TEST(Topology, GasPieceAmongFilmsDrainsBelowThePocketRadius) {
   // In liquid it becomes a bubble; among films it drains into the gas around it (the
   // ambient), unless the pocket radius is 0, the default. (The 0.4 cut above leaves 5.7
   // cells: it would stay.)
-  const std::string cut =
-      "-scene_sphere_cuts 0.35,0,0.4,1 -scene_sphere_phase gas -tracking_min_pocket_radius 4.5 ";
+  const std::string shape = "-scene_sphere_cuts 0.35,0,0.4,1 -scene_sphere_phase gas ";
+  const std::string cut = shape + "-tracking_min_pocket_radius 4.5 ";
   const Step in_liquid = one_step(cut + "-scene_ambient_phase liquid -output_dir " +
                                   testing::scratch_directory("pocket_in_liquid"));
   ASSERT_EQ(in_liquid.after.size(), 3u);
@@ -139,8 +139,7 @@ TEST(Topology, GasPieceAmongFilmsDrainsBelowThePocketRadius) {
   }
   EXPECT_EQ(in_gas.after[1].target_volume, in_gas.before[1].target_volume);
   EXPECT_GT(in_gas.lowest_x[1], 0.40 - kH);  // the cap's particles are gone
-  const Step kept = one_step("-scene_sphere_cuts 0.35,0,0.4,1 -scene_sphere_phase gas "
-                             "-scene_ambient_phase gas -output_dir " +
+  const Step kept = one_step(shape + "-scene_ambient_phase gas -output_dir " +
                              testing::scratch_directory("pocket_kept"));
   EXPECT_EQ(kept.after.size(), 2u);
   EXPECT_TRUE(kept.events.empty());

@@ -119,6 +119,11 @@ struct Parameters {
   // drift at step 1000 -0.005%, +0.005%, -0.32%, -1.86% (the moving interface's own loss);
   // energy decay 3.56, 3.32, 3.34, 3.37 per second. So the control is not what damps it.
   double volume_control_steps = 25.0;
+  // Damping ratio zeta of the divergence control's PI loop, dx/dt = -k_p x - k_i int x + leak:
+  // k_i = (k_p / (2 zeta))^2. Kim's 4.2 (k_i = (k_p / 8.4)^2) leaves an integral 70 times
+  // slower than the proportional part (k_i / k_p = k_p / 70.6), so a steady loss or gain of
+  // the tracking is held at leak / k_p for about 3 s of the 3D double bubble (flow_step.cpp).
+  double volume_control_damping = 4.2;
   // A region holding more than this many times its target volume stops the run (a
   // StepFailure: the last good state is written). No flow or control grows a bubble so: it
   // means the tracking lost the films around it and the region is flooding its neighbours
