@@ -249,12 +249,13 @@ void Simulation::track_interfaces() {
   // the particles by less than -tracking_settle_tolerance (1e-4 h RMS), at most
   // -tracking_settle_passes (8): what one pass leaves entered the dynamics, the drop's
   // frequency -2.6%, -1.8%, -1.25%, -0.4% at 1, 1/2, 1/4, 1/8 of the capillary step (D/h
-  // 12.8); settled to tolerance it is +0.16%, +0.21%, +0.34% at 1, 1/2, 1/4 of it, after 4.9,
-  // 3.3, 2.2 passes a step. A pass costs about as much as the rest of grid_to_particles.
+  // 12.8); settled to tolerance it was +0.16%, +0.21%, +0.34% at 1, 1/2, 1/4 of it, after 4.9,
+  // 3.3, 2.2 passes a step (now 1.9 passes at the full step, +0.54% over three periods). A
+  // pass costs about as much as the rest of grid_to_particles.
   // Prescribed-velocity runs keep their particles: the pass rounds corners (Zalesak's disk:
   // area +1.2% per turn instead of -0.08%). On liquid-gas interfaces the pass takes off the
-  // quadratic fit's own offset, c kappa^3 r^4, which it would otherwise add every pass
-  // (tracking.hpp).
+  // quadratic fit's own offset, c (kappa^3 + kappa_ss / 3) r^4 in 2D (kappa_ss: along the
+  // arc), c kappa^3 r^4 in 3D, which it would otherwise add every pass (tracking.hpp).
   if (t.settle_passes > 0) {
     const FitOffsetRemoval offset_removal{level_sets_->view(), &regions_};
     const SettleStats settle = settle_onto_mls_surfaces(

@@ -391,7 +391,8 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
                               nullptr, t.settle_passes, &t.settle_passes, nullptr));
     PetscCall(PetscOptionsReal("-tracking_settle_tolerance",
                                "A step's settle stops once a pass moves the particles by less "
-                               "than this RMS (cells; 0: every pass)",
+                               "than this RMS about each region's mean move (cells; 0: every "
+                               "pass)",
                                nullptr, t.settle_tolerance, &t.settle_tolerance, nullptr));
     PetscCall(PetscOptionsReal("-tracking_remove_radius",
                                "Particle removal distance r_RM (cells; 0: from n_seed)", nullptr,

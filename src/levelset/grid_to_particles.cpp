@@ -230,23 +230,49 @@ void seed_on_mls_surface(const Grid& grid, const TrackingParameters& t, const Sl
 
 // How far the foot of a point lying on a surface of mean curvature kappa (div n, +1/R on a
 // circle with outward normals) falls off that surface along n: the weighted least-squares
-// quadratic cannot follow the surface's quartic term (a circle's kappa^3 u^4 / 8), so its
-// value at the centre, the foot, sits a0 = c kappa^3 r^4 outside a convex surface. c from the
-// Wendland C2 fit over evenly spread neighbours (numerical quadrature): 2D 0.00144; 3D 0.00044
-// for a sphere (kappa = 2 / R; a cylinder's c is 3 times that, so 3D takes the sphere's).
+// quadratic cannot follow the surface's quartic term, so its value at the centre, the foot,
+// sits a0 = c 24 a4 r^4 / 3 outside it, a4 the quartic coefficient of the height over the
+// tangent: a circle's kappa^3 / 8, and in 2D in general (3 kappa^3 + kappa_ss) / 24, kappa_ss
+// the second derivative of the curvature along the arc. So
+//   a0 = c (kappa^3 + kappa_ss / 3) r^4,
+// c from the Wendland C2 fit over evenly spread neighbours (numerical quadrature): 2D 0.00144;
+// 3D 0.00044 for a sphere (kappa = 2 / R; a cylinder's c is 3 times that, so 3D takes the
+// sphere's, and no kappa_ss: there it is the surface Laplacian's share of the quartic).
 // Measured at D/h 12.8, r = 2 h: 8.6e-5 h a pass, the predicted 8.7e-5 h. Left in, each settle
 // pass grew a circle by that much: the mode-2 drop's area +2.7e-5 a step with the flow off.
 // The series holds within 4% (quadrature, 2D and 3D alike) down to the smallest radius of
 // curvature a surface-tension jump resolves, 2.5 h: mean principal curvature times r up to
 // 0.8 at r = 2 h. Without it there, a 3D drop of R = 3.2 h grew by 14% of its volume in 30
-// steps of 8 passes (1.7e-3 h a pass). Only on one sheet between two regions (see
-// offset_removal_applies); elsewhere (a junction, the end of a sheet, a fit turned over at
-// a tip) the fit's curvature says nothing of its offset and none is taken off.
-double quadratic_fit_offset(int dim, double kappa, double radius) {
+// steps of 8 passes (1.7e-3 h a pass). The kappa_ss term is the fit's smoothing of a shape
+// whose curvature varies: on the mode-2 drop at D/h 6.4 (R = 3.2 h, kappa_ss / 3 = -4 eps
+// cos 2 theta / R^3) its share, 1.4e-4 h a pass, was the floor every settle pass moved the
+// particles by (1.5e-4 h from the third pass on), so the settle ran its 8 passes each step
+// and flattened the oscillation: its kinetic-energy peaks decayed at 5.4 per second (Basilisk
+// 1.99). Only on one sheet between two regions (see offset_removal_applies); elsewhere (a
+// junction, the end of a sheet, a fit turned over at a tip) the fit's curvature says nothing
+// of its offset and none is taken off.
+double quadratic_fit_offset(int dim, double kappa, double kappa_ss, double radius) {
   if (std::fabs(kappa) * radius > 0.8 * (dim - 1)) return 0.0;
   const double c = dim == 2 ? 0.00144 : 0.00044;
   const double r2 = radius * radius;
-  return c * kappa * kappa * kappa * r2 * r2;
+  const double variation = dim == 2 ? kappa_ss / 3.0 : 0.0;
+  return c * (kappa * kappa * kappa + variation) * r2 * r2;
+}
+
+// kappa_ss at a 2D foot of curvature kappa: the second difference of the fitted curvature at
+// the feet of foot +- h t (t the tangent), 0 where either fit fails or turns (normals more
+// than 25 degrees apart: a tip or the end of a sheet, where the series says nothing).
+double curvature_along_arc_2d(const RegionSurfaces& surfaces, int region, const double foot[3],
+                              const double normal[3], double kappa, double h) {
+  double sum = 0.0;
+  for (const double side : {-1.0, 1.0}) {
+    const mls::Vec<2> x = {{foot[0] - side * h * normal[1], foot[1] + side * h * normal[0]}};
+    const mls::SurfaceSample<2> sample = surfaces.query<2>(region, x);
+    if (!mls::has_surface_geometry(sample.status)) return 0.0;
+    if (sample.normal[0] * normal[0] + sample.normal[1] * normal[1] < 0.9) return 0.0;
+    sum += sample.curvature;
+  }
+  return (sum - 2.0 * kappa) / (h * h);
 }
 
 // Whether the cell holding x sees exactly two regions' level sets within `reach`, one liquid
@@ -408,7 +434,11 @@ SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters&
     const Particles& sorted = surfaces.sorted();
     std::vector<double> feet(3 * particles.owned), normals(3 * particles.owned);
     std::vector<char> moved(particles.owned, 0);
-    double moved_squared[2] = {0.0, 0.0};  // sum of |foot - x|^2, particles: those going on
+    // Of the particles that go on: sum of |foot - x|^2, and per region the sum of the normal
+    // moves (foot - x) . n and their count, so that the region's mean normal move comes off
+    // the RMS (below).
+    double moved_squared = 0.0;
+    std::vector<double> normal_moves(2 * static_cast<size_t>(region_count), 0.0);
     for (int region = 0; region < region_count; ++region)
       for (size_t k = surfaces.begin(region); k < surfaces.end(region); ++k) {
         const size_t p = surfaces.origin(k);
@@ -423,15 +453,26 @@ SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters&
         // After the first pass only liquid-gas sheets go on: elsewhere each pass would add
         // the fit's offset again (tracking.hpp).
         if (offset_removal && stats.passes > 0 && !on_sheet) continue;
+        const double kappa_ss =
+            ok && on_sheet && grid.dim() == 2
+                ? curvature_along_arc_2d(surfaces, region, foot, normal, kappa, h)
+                : 0.0;
         const double offset =
-            on_sheet ? quadratic_fit_offset(grid.dim(), kappa, t.mls_radius * h) : 0.0;
+            on_sheet ? quadratic_fit_offset(grid.dim(), kappa, kappa_ss, t.mls_radius * h) : 0.0;
         for (int d = 0; d < grid.dim(); ++d) foot[d] -= offset * normal[d];
-        double d2 = 0.0;
-        for (int d = 0; d < grid.dim(); ++d)
-          d2 += (foot[d] - sorted.position[d][k]) * (foot[d] - sorted.position[d][k]);
+        double d2 = 0.0, across = 0.0;
+        for (int d = 0; d < grid.dim(); ++d) {
+          const double move = foot[d] - sorted.position[d][k];
+          d2 += move * move;
+          across += move * normal[d];
+        }
         if (!ok || d2 > 0.0625 * h * h) continue;  // more than h/4: keep the seeded point
         moved[p] = 1;
-        if (!offset_removal || on_sheet) moved_squared[0] += d2, moved_squared[1] += 1.0;
+        if (!offset_removal || on_sheet) {
+          moved_squared += d2;
+          normal_moves[2 * region] += across;
+          normal_moves[2 * region + 1] += 1.0;
+        }
         for (int d = 0; d < 3; ++d) feet[3 * p + d] = foot[d], normals[3 * p + d] = normal[d];
       }
     // All feet from the same particle positions (Jacobi), then moved together.
@@ -445,9 +486,23 @@ SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters&
     }
     exchange.migrate(particles);
     ++stats.passes;
-    MPI_Allreduce(MPI_IN_PLACE, moved_squared, 2, MPI_DOUBLE, MPI_SUM, grid.comm());
-    stats.rms_step = std::sqrt(moved_squared[0] / std::max(moved_squared[1], 1.0)) / h;
-    if (stats.rms_step < tolerance || moved_squared[1] == 0.0) break;
+    // The RMS the tolerance reads is the roughness a pass takes off: each region's mean normal
+    // move, a uniform growth or shrink of the whole region, comes off it. That part is what
+    // the fit's offset correction misses on a tight surface (a circle of radius 3.2 cells
+    // shrank 1.3e-4 h a pass, 1.2e-5 h at 8 cells: c kappa^3 r^4 overstates the fit's offset
+    // by 10-20% with 8 seeds a cell), which divergence control takes back; counted, it kept
+    // the RMS above the tolerance at every pass, and every pass smoothed the shape too.
+    MPI_Allreduce(MPI_IN_PLACE, &moved_squared, 1, MPI_DOUBLE, MPI_SUM, grid.comm());
+    MPI_Allreduce(MPI_IN_PLACE, normal_moves.data(), static_cast<int>(normal_moves.size()),
+                  MPI_DOUBLE, MPI_SUM, grid.comm());
+    double roughness = moved_squared, counted = 0.0;
+    for (int region = 0; region < region_count; ++region) {
+      const double sum = normal_moves[2 * region], count = normal_moves[2 * region + 1];
+      if (count > 0.0) roughness -= sum * sum / count;
+      counted += count;
+    }
+    stats.rms_step = std::sqrt(std::max(roughness, 0.0) / std::max(counted, 1.0)) / h;
+    if (stats.rms_step < tolerance || counted == 0.0) break;
   }
   return stats;
 }

@@ -12,17 +12,19 @@
 // Asserted too: the frequency within 1% of Lamb's omega^2 = (n^3 - n) gamma /
 // ((rho_in + rho_out) R^3) (VALIDATION.md's bar at this D/h; Basilisk -0.42%), the period
 // taken from the zero crossings of the drop's second moment, the integral of x^2 - y^2.
-// It is +0.3% with the step's settle run to its tolerance (at most 8 passes); one pass a
-// step left it -2.2% slow (simulation.cpp, track_interfaces).
+// It is +0.54% with the step's settle run to its tolerance (at most 8 passes, 1.9 a step);
+// one pass a step once left it -2.2% slow (simulation.cpp, track_interfaces).
 //
 // Asserted last: the damping. The kinetic energy peaks twice a period; the rate fitted to
 // the logarithm of its peaks (five in three periods) must stay below Basilisk's energy
-// damping rate at this D/h, 0.91 per second (VALIDATION.md). Here it is -0.007; with
+// damping rate at this D/h, 0.91 per second (VALIDATION.md). Here it is -0.23 (-0.007 before
+// the fit offset took the curvature's variation along the arc, grid_to_particles.cpp); with
 // -velocity_extension 0 (one velocity for both phases, flow/velocity_extension.hpp) 3.37.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "mlsls/app/simulation.hpp"
@@ -52,16 +54,27 @@ double second_moment(const Simulation& simulation) {
   return moment;
 }
 
-TEST(OscillatingDrop, InviscidModeTwoGainsNoEnergyAtRatio1000_2D) {
+struct Oscillation {
+  double energy = 0.0;        // E_osc, J/m
+  double largest_gain = 0.0;  // largest rise of the total energy, J/m
+  size_t crossings = 0;       // zero crossings of the second moment
+  double omega_error = 0.0;   // omega / Lamb's - 1, from the crossings
+  size_t peaks = 0;           // kinetic-energy peaks
+  double damping = 0.0;       // fitted decay rate of the peaks, 1/s
+};
+
+// Three periods of the input's drop on `cells`^2 (D/h = 0.2 cells).
+Oscillation oscillate(int cells, const std::string& name) {
   const double radius = 0.1, gamma = 1.0, rho_in = 1.0, rho_out = 1e-3, epsilon = 0.05;
   const double omega =
       std::sqrt(6.0 * gamma / ((rho_in + rho_out) * radius * radius * radius));
   const double period = 2.0 * M_PI / omega;
   const Parameters p = testing::parameters_from(
       "-options_file " MLSLS_SOURCE_DIR
-      "/inputs/validation/oscillating_drop_2d.opts -output_every 0 -end_time " +
+      "/inputs/validation/oscillating_drop_2d.opts -output_every 0 -grid_cells " +
+      std::to_string(cells) + " -end_time " +
       std::to_string(3.0 * period) + " -output_dir " +
-      testing::scratch_directory("oscillating_drop"));
+      testing::scratch_directory(name));
   Simulation simulation(PETSC_COMM_WORLD, p);
   simulation.initialize();
   const Energy initial = simulation.energy();
@@ -126,22 +139,46 @@ TEST(OscillatingDrop, InviscidModeTwoGainsNoEnergyAtRatio1000_2D) {
       crossings.size() >= 2
           ? 2.0 * (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1)
           : 0.0;
+  Oscillation result;
+  result.energy = oscillation;
+  result.largest_gain = largest_gain;
+  result.crossings = crossings.size();
+  result.omega_error = period / measured_period - 1.0;  // inf without two crossings
+  result.peaks = peak_times.size();
+  result.damping = damping;
   PetscPrintf(PETSC_COMM_WORLD,
-              "oscillating drop 2D, D/h 12.8, ratio 1000, %d steps to t = %.4f s: oscillation energy "
+              "oscillating drop 2D, D/h %.1f, ratio 1000, %d steps to t = %.4f s: oscillation energy "
               "%.4e J/m, largest gain %+.4e (%+.3f E_osc), final change %+.4e (%+.3f E_osc); "
               "%zu zero crossings, period %.5f s against Lamb's %.5f s (omega error %+.2f%%); "
-              "kinetic-energy peaks %zu, damping %.3f /s (Basilisk 0.91)\n",
-              static_cast<int>(simulation.step_index()), simulation.time(), oscillation,
+              "kinetic-energy peaks %zu, damping %.3f /s\n",
+              0.2 * cells, static_cast<int>(simulation.step_index()), simulation.time(), oscillation,
               largest_gain, largest_gain / oscillation, final_energy.total() - initial.total(),
               (final_energy.total() - initial.total()) / oscillation, crossings.size(),
-              measured_period, period,
-              measured_period > 0 ? 100.0 * (period / measured_period - 1.0) : 0.0,
-              peak_times.size(), damping);
-  EXPECT_LT(largest_gain, 0.25 * oscillation);
-  ASSERT_GE(crossings.size(), 5u);  // it oscillates: about six crossings in three periods
-  EXPECT_LT(std::fabs(period / measured_period - 1.0), 0.01);
-  ASSERT_GE(peak_times.size(), 5u);
-  EXPECT_LT(damping, 0.91);
+              measured_period, period, 100.0 * result.omega_error, peak_times.size(), damping);
+  return result;
+}
+
+TEST(OscillatingDrop, InviscidModeTwoGainsNoEnergyAtRatio1000_2D) {
+  const Oscillation r = oscillate(64, "oscillating_drop");  // D/h 12.8, the input's
+  EXPECT_LT(r.largest_gain, 0.25 * r.energy);
+  ASSERT_GE(r.crossings, 5u);  // it oscillates: about six crossings in three periods
+  EXPECT_LT(std::fabs(r.omega_error), 0.01);
+  ASSERT_GE(r.peaks, 5u);
+  EXPECT_LT(r.damping, 0.91);  // Basilisk's at D/h 12.8
+}
+
+// At D/h 6.4 the drop is 3.2 cells in radius and the bar is Basilisk's damping there, 1.99
+// per second (VALIDATION.md; no frequency bar there: Basilisk is +1.4% off, this +3.6%).
+// Measured 0.61 on 1 and 2 ranks. It was 5.62: the settle's fit offset c kappa^3 r^4 left out
+// the curvature's variation along the arc (c kappa_ss r^4 / 3: on the mode, -4/9 of the
+// kappa^3 term's share), so every pass flattened the mode, and a uniform shrink the offset
+// overstates kept every step at its 8 passes (grid_to_particles.cpp).
+TEST(OscillatingDrop, InviscidModeTwoDampsLessThanBasiliskAtDOverH6_4) {
+  const Oscillation r = oscillate(32, "oscillating_drop_coarse");
+  EXPECT_LT(r.largest_gain, 0.25 * r.energy);
+  ASSERT_GE(r.crossings, 5u);
+  ASSERT_GE(r.peaks, 5u);
+  EXPECT_LT(r.damping, 1.99);
 }
 
 }  // namespace

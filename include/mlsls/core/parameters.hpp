@@ -59,7 +59,8 @@ struct TrackingParameters {
   double remove_radius = 0.0;  // r_RM (cells); 0: h / (2 n_seed) in 2D, h / (2 sqrt(n_seed)) in 3D
   // Most passes of every particle onto its region's MLS surface after each grid-to-particle
   // correction; -1: 8 with -flow, 0 without (see simulation.cpp, track_interfaces). They stop
-  // once a pass moves the particles by less than settle_tolerance RMS (cells).
+  // once a pass moves the particles by less than settle_tolerance RMS (cells), about each
+  // region's mean normal move.
   PetscInt settle_passes = -1;
   double settle_tolerance = 1e-4;
   // Pieces split off a region (paper 4.2.4) with an equivalent radius below this (cells) join

@@ -116,10 +116,13 @@ struct FitOffsetRemoval {
   const RegionTable* regions;  // and their phases
 };
 // Passes stop after `max_passes`, or once a pass moved the particles by less than `tolerance`
-// cells RMS (0: every pass). A pass is a Jacobi sweep: it takes off most of the roughness
-// left by advection and reseeding, and what it moves decays to a floor of a few 1e-5 h
-// where the fit's own bias on a non-circular surface stays (the mode-2 drop: 4e-4, 2e-4,
-// 1.5e-4, 1e-4, 8e-5 h over five passes, then 3e-5 h). Given `offset_removal`, passes after
+// cells RMS (0: every pass), the RMS taken about each region's mean normal move: a uniform
+// growth or shrink of a region is no roughness (grid_to_particles.cpp). A pass is a Jacobi
+// sweep: it takes off most of the roughness left by advection and reseeding, and what it
+// moves decays to a floor where the fit's own bias stays; each pass beyond smooths the
+// shape (the mode-2 drop at D/h 6.4 ran 8 passes a step against a floor of 1.5e-4 h, 1.2e-4
+// h of it a uniform shrink, and its oscillation decayed at 5.4 per second; now 4.7 passes,
+// 1.1 per second). Given `offset_removal`, passes after
 // the first move only the particles of liquid-gas sheets, where the offset comes off, and
 // the tolerance is theirs: elsewhere each pass adds the offset again (8 passes a step, the
 // four bubbles' films shed pieces and the equal double bubble's wall bent 2.6%). The RMS is
@@ -127,7 +130,7 @@ struct FitOffsetRemoval {
 // a pass's RMS lies within round-off of the tolerance.
 struct SettleStats {
   int passes = 0;         // passes made
-  double rms_step = 0.0;  // RMS distance the last pass moved the particles (cells)
+  double rms_step = 0.0;  // RMS of the last pass's moves about each region's mean (cells)
 };
 SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters& tracking,
                                      int region_count, const ParticleExchange& exchange,
