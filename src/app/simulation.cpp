@@ -246,12 +246,14 @@ void Simulation::track_interfaces() {
   // by no fit, so nothing restores it: in the inviscid mode-2 drop it grew to 0.04 h RMS
   // (0.06 h at D/h 25.6, 0.37 h at worst) against 0.001 h settled, and the curvature that
   // 0.01 h of noise already spoils by 12% drove spurious flow. Passes repeat until one moves
-  // the particles by less than -tracking_settle_tolerance (1e-4 h RMS), at most
+  // the particles by less than -tracking_settle_tolerance (1e-4 h RMS about each region's
+  // mean normal move), at most
   // -tracking_settle_passes (8): what one pass leaves entered the dynamics, the drop's
   // frequency -2.6%, -1.8%, -1.25%, -0.4% at 1, 1/2, 1/4, 1/8 of the capillary step (D/h
   // 12.8); settled to tolerance it was +0.16%, +0.21%, +0.34% at 1, 1/2, 1/4 of it, after 4.9,
   // 3.3, 2.2 passes a step (now 1.9 passes at the full step, +0.54% over three periods). A
-  // pass costs about as much as the rest of grid_to_particles.
+  // pass costs about as much as the rest of grid_to_particles (in 2D it fits three times at
+  // each liquid-gas particle, for kappa_ss).
   // Prescribed-velocity runs keep their particles: the pass rounds corners (Zalesak's disk:
   // area +1.2% per turn instead of -0.08%). On liquid-gas interfaces the pass takes off the
   // quadratic fit's own offset, c (kappa^3 + kappa_ss / 3) r^4 in 2D (kappa_ss: along the

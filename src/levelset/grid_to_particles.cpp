@@ -230,49 +230,54 @@ void seed_on_mls_surface(const Grid& grid, const TrackingParameters& t, const Sl
 
 // How far the foot of a point lying on a surface of mean curvature kappa (div n, +1/R on a
 // circle with outward normals) falls off that surface along n: the weighted least-squares
-// quadratic cannot follow the surface's quartic term, so its value at the centre, the foot,
-// sits a0 = c 24 a4 r^4 / 3 outside it, a4 the quartic coefficient of the height over the
-// tangent: a circle's kappa^3 / 8, and in 2D in general (3 kappa^3 + kappa_ss) / 24, kappa_ss
-// the second derivative of the curvature along the arc. So
-//   a0 = c (kappa^3 + kappa_ss / 3) r^4,
+// quadratic cannot follow the surface's quartic term a4 u^4 (u along the tangent), so its
+// value at the centre, the foot, sits c (24 a4 / 3) r^4 outside it. A circle has a4 =
+// kappa^3 / 8; a 2D curve in general (3 kappa^3 + kappa_ss) / 24, kappa_ss the second
+// derivative of the curvature along the arc. So the offset is
+//   2D: c (kappa^3 + kappa_ss / 3) r^4,   3D: c kappa^3 r^4 (the sphere's; see below),
 // c from the Wendland C2 fit over evenly spread neighbours (numerical quadrature): 2D 0.00144;
 // 3D 0.00044 for a sphere (kappa = 2 / R; a cylinder's c is 3 times that, so 3D takes the
-// sphere's, and no kappa_ss: there it is the surface Laplacian's share of the quartic).
-// Measured at D/h 12.8, r = 2 h: 8.6e-5 h a pass, the predicted 8.7e-5 h. Left in, each settle
-// pass grew a circle by that much: the mode-2 drop's area +2.7e-5 a step with the flow off.
-// The series holds within 4% (quadrature, 2D and 3D alike) down to the smallest radius of
-// curvature a surface-tension jump resolves, 2.5 h: mean principal curvature times r up to
-// 0.8 at r = 2 h. Without it there, a 3D drop of R = 3.2 h grew by 14% of its volume in 30
-// steps of 8 passes (1.7e-3 h a pass). The kappa_ss term is the fit's smoothing of a shape
-// whose curvature varies: on the mode-2 drop at D/h 6.4 (R = 3.2 h, kappa_ss / 3 = -4 eps
-// cos 2 theta / R^3) its share, 1.4e-4 h a pass, was the floor every settle pass moved the
-// particles by (1.5e-4 h from the third pass on), so the settle ran its 8 passes each step
-// and flattened the oscillation: its kinetic-energy peaks decayed at 5.4 per second (Basilisk
-// 1.99). Only on one sheet between two regions (see offset_removal_applies); elsewhere (a
+// sphere's, and leaves out the surface Laplacian's share of the quartic). Left in, each
+// settle pass grew a circle by the offset (8.6e-5 h a pass at D/h 12.8, r = 2 h, the
+// quadrature's 8.7e-5 h): the mode-2 drop's area +2.7e-5 a step with the flow off. The series
+// holds within 4% (quadrature, 2D and 3D alike) down to the smallest radius of curvature a
+// surface-tension jump resolves, 2.5 h: mean principal curvature times r up to 0.8 at r = 2
+// h. Without it there, a 3D drop of R = 3.2 h grew by 14% of its volume in 30 steps of 8
+// passes (1.7e-3 h a pass). The kappa_ss term is the fit's smoothing of a shape whose
+// curvature varies: without it every pass flattened the mode-2 drop at D/h 6.4 (R = 3.2 h,
+// kappa_ss / 3 = -4 eps cos 2 theta / R^3, a peak share of 1.4e-4 h a pass); see the settle
+// below for what that cost. kappa_ss / 3 is bounded by the largest kappa^3 the series holds
+// for. Only on one sheet between two regions (see offset_removal_applies); elsewhere (a
 // junction, the end of a sheet, a fit turned over at a tip) the fit's curvature says nothing
 // of its offset and none is taken off.
 double quadratic_fit_offset(int dim, double kappa, double kappa_ss, double radius) {
-  if (std::fabs(kappa) * radius > 0.8 * (dim - 1)) return 0.0;
+  const double largest_kappa = 0.8 * (dim - 1) / radius;
+  if (std::fabs(kappa) > largest_kappa) return 0.0;
   const double c = dim == 2 ? 0.00144 : 0.00044;
   const double r2 = radius * radius;
-  const double variation = dim == 2 ? kappa_ss / 3.0 : 0.0;
+  const double bound = largest_kappa * largest_kappa * largest_kappa;
+  const double variation = dim == 2 ? std::clamp(kappa_ss / 3.0, -bound, bound) : 0.0;
   return c * (kappa * kappa * kappa + variation) * r2 * r2;
 }
 
-// kappa_ss at a 2D foot of curvature kappa: the second difference of the fitted curvature at
-// the feet of foot +- h t (t the tangent), 0 where either fit fails or turns (normals more
-// than 25 degrees apart: a tip or the end of a sheet, where the series says nothing).
+// kappa_ss at a 2D foot of curvature kappa: the three-point second difference of the fitted
+// curvature over the feet of foot +- h t (t the tangent; their distances from the foot, a
+// little under h on a curve), 0 where either fit fails or turns (normals more than 25
+// degrees apart: a tip or the end of a sheet, where the series says nothing).
 double curvature_along_arc_2d(const RegionSurfaces& surfaces, int region, const double foot[3],
                               const double normal[3], double kappa, double h) {
-  double sum = 0.0;
+  double slope_sum = 0.0, span = 0.0;  // sum of (kappa_side - kappa) / d_side, d_- + d_+
   for (const double side : {-1.0, 1.0}) {
     const mls::Vec<2> x = {{foot[0] - side * h * normal[1], foot[1] + side * h * normal[0]}};
     const mls::SurfaceSample<2> sample = surfaces.query<2>(region, x);
     if (!mls::has_surface_geometry(sample.status)) return 0.0;
     if (sample.normal[0] * normal[0] + sample.normal[1] * normal[1] < 0.9) return 0.0;
-    sum += sample.curvature;
+    const double distance = std::hypot(sample.foot[0] - foot[0], sample.foot[1] - foot[1]);
+    if (distance < 0.5 * h) return 0.0;
+    slope_sum += (sample.curvature - kappa) / distance;
+    span += distance;
   }
-  return (sum - 2.0 * kappa) / (h * h);
+  return 2.0 * slope_sum / span;
 }
 
 // Whether the cell holding x sees exactly two regions' level sets within `reach`, one liquid
@@ -488,13 +493,17 @@ SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters&
     ++stats.passes;
     // The RMS the tolerance reads is the roughness a pass takes off: each region's mean normal
     // move, a uniform growth or shrink of the whole region, comes off it. That part is what
-    // the fit's offset correction misses on a tight surface (a circle of radius 3.2 cells
-    // shrank 1.3e-4 h a pass, 1.2e-5 h at 8 cells: c kappa^3 r^4 overstates the fit's offset
-    // by 10-20% with 8 seeds a cell), which divergence control takes back; counted, it kept
-    // the RMS above the tolerance at every pass, and every pass smoothed the shape too.
-    MPI_Allreduce(MPI_IN_PLACE, &moved_squared, 1, MPI_DOUBLE, MPI_SUM, grid.comm());
+    // the offset misses on a tight surface: with 8 seeds a cell, c kappa^3 r^4 overstates the
+    // pipeline's own offset by 10% at R = 8 h (4.4e-6 h a pass) to 19% at R = 3.2 h (1.3e-4 h),
+    // less with more seeds, a shrink that divergence control takes back. Read into the RMS,
+    // it held the mode-2 drop at D/h 6.4 above the tolerance (1.5e-4 h RMS from the third pass
+    // on), so every step ran its 8 passes, each flattening the mode a little more: kinetic-
+    // energy peaks decayed at 5.62 per second over three periods (Basilisk 1.99); with the
+    // kappa_ss term and this RMS, 0.48 after 5.1 passes a step (test_oscillating_drop).
+    normal_moves.push_back(moved_squared);
     MPI_Allreduce(MPI_IN_PLACE, normal_moves.data(), static_cast<int>(normal_moves.size()),
                   MPI_DOUBLE, MPI_SUM, grid.comm());
+    moved_squared = normal_moves.back();
     double roughness = moved_squared, counted = 0.0;
     for (int region = 0; region < region_count; ++region) {
       const double sum = normal_moves[2 * region], count = normal_moves[2 * region + 1];

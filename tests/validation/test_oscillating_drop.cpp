@@ -1,6 +1,6 @@
 // The mode-2 oscillation of an inviscid 2D drop (VALIDATION.md "Flow"), from
 // inputs/validation/oscillating_drop_2d.opts: r = R (1 + 0.05 cos 2 theta), R 0.1, gamma 1,
-// D/h 12.8, density 1 inside and 1e-3 outside, for three periods.
+// D/h 12.8, density 1 inside and 1e-3 outside, for three periods; and at D/h 6.4 (last test).
 //
 // Asserted: inviscid flow cannot gain energy. The total E = kinetic + gamma * length
 // (energy.csv) may only fall, through the scheme's damping; it may rise by no more than a
@@ -17,7 +17,7 @@
 //
 // Asserted last: the damping. The kinetic energy peaks twice a period; the rate fitted to
 // the logarithm of its peaks (five in three periods) must stay below Basilisk's energy
-// damping rate at this D/h, 0.91 per second (VALIDATION.md). Here it is -0.23 (-0.007 before
+// damping rate at this D/h, 0.91 per second (VALIDATION.md). Here it is -0.25 (-0.007 before
 // the fit offset took the curvature's variation along the arc, grid_to_particles.cpp); with
 // -velocity_extension 0 (one velocity for both phases, flow/velocity_extension.hpp) 3.37.
 #include <gtest/gtest.h>
@@ -169,14 +169,14 @@ TEST(OscillatingDrop, InviscidModeTwoGainsNoEnergyAtRatio1000_2D) {
 
 // At D/h 6.4 the drop is 3.2 cells in radius and the bar is Basilisk's damping there, 1.99
 // per second (VALIDATION.md; no frequency bar there: Basilisk is +1.4% off, this +3.6%).
-// Measured 0.61 on 1 and 2 ranks. It was 5.62: the settle's fit offset c kappa^3 r^4 left out
-// the curvature's variation along the arc (c kappa_ss r^4 / 3: on the mode, -4/9 of the
-// kappa^3 term's share), so every pass flattened the mode, and a uniform shrink the offset
-// overstates kept every step at its 8 passes (grid_to_particles.cpp).
+// Measured 0.48 on 1, 2 and 4 ranks; 5.62 before the settle's fit offset took the curvature's
+// variation along the arc (grid_to_particles.cpp). The frequency is held within 5% of
+// Lamb's, a loose guard: +3.6% measured.
 TEST(OscillatingDrop, InviscidModeTwoDampsLessThanBasiliskAtDOverH6_4) {
   const Oscillation r = oscillate(32, "oscillating_drop_coarse");
   EXPECT_LT(r.largest_gain, 0.25 * r.energy);
   ASSERT_GE(r.crossings, 5u);
+  EXPECT_LT(std::fabs(r.omega_error), 0.05);
   ASSERT_GE(r.peaks, 5u);
   EXPECT_LT(r.damping, 1.99);
 }

@@ -102,8 +102,8 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& trac
 // in position, but a 2% bias in the MLS curvature of a D/h 25.6 circle. Collective; leaves
 // owned particles only.
 // Given `offset_removal`, each foot on a liquid-gas interface moves back by the quadratic
-// fit's own offset from a surface of its curvature (c kappa^3 r^4 outside a convex one;
-// grid_to_particles.cpp). The settle of every step needs it there: the offset adds up pass
+// fit's own offset from a surface of its curvature (c kappa^3 r^4 outside a convex one, plus
+// c kappa_ss r^4 / 3 in 2D for the curvature's variation along the arc; grid_to_particles.cpp). The settle of every step needs it there: the offset adds up pass
 // after pass (the mode-2 drop at D/h 12.8 grew by 2.7e-5 of its area a pass, and divergence
 // control's source against that growth raised its frequency). Gas-gas films keep the fitted
 // feet: their curvature is low (the offset below 2e-5 h a pass at 128^2), and taking it off
@@ -117,13 +117,11 @@ struct FitOffsetRemoval {
 };
 // Passes stop after `max_passes`, or once a pass moved the particles by less than `tolerance`
 // cells RMS (0: every pass), the RMS taken about each region's mean normal move: a uniform
-// growth or shrink of a region is no roughness (grid_to_particles.cpp). A pass is a Jacobi
-// sweep: it takes off most of the roughness left by advection and reseeding, and what it
-// moves decays to a floor where the fit's own bias stays; each pass beyond smooths the
-// shape (the mode-2 drop at D/h 6.4 ran 8 passes a step against a floor of 1.5e-4 h, 1.2e-4
-// h of it a uniform shrink, and its oscillation decayed at 5.4 per second; now 4.7 passes,
-// 1.1 per second). Given `offset_removal`, passes after
-// the first move only the particles of liquid-gas sheets, where the offset comes off, and
+// growth or shrink of a region is no roughness. A pass is a Jacobi sweep: it takes off most
+// of the roughness left by advection and reseeding, and what it moves decays to a floor
+// where the fit's own bias stays; each pass beyond that smooths the shape (the mode-2 drop
+// at D/h 6.4; grid_to_particles.cpp). Given `offset_removal`, passes after the first move
+// only the particles of liquid-gas sheets, where the offset comes off, and
 // the tolerance is theirs: elsewhere each pass adds the offset again (8 passes a step, the
 // four bubbles' films shed pieces and the equal double bubble's wall bent 2.6%). The RMS is
 // summed over the ranks, so the number of passes can differ between rank counts only where
