@@ -268,13 +268,14 @@ double curvature_along_arc_2d(const RegionSurfaces& surfaces, int region, const 
                               const double normal[3], double kappa, double h) {
   double slope_sum = 0.0, span = 0.0;  // sum of (kappa_side - kappa) / d_side, d_- + d_+
   for (const double side : {-1.0, 1.0}) {
-    const mls::Vec<2> x = {{foot[0] - side * h * normal[1], foot[1] + side * h * normal[0]}};
-    const mls::SurfaceSample<2> sample = surfaces.query<2>(region, x);
-    if (!mls::has_surface_geometry(sample.status)) return 0.0;
-    if (sample.normal[0] * normal[0] + sample.normal[1] * normal[1] < 0.9) return 0.0;
-    const double distance = std::hypot(sample.foot[0] - foot[0], sample.foot[1] - foot[1]);
+    const double x[3] = {foot[0] - side * h * normal[1], foot[1] + side * h * normal[0], 0.0};
+    double side_foot[3] = {0, 0, 0}, side_normal[3] = {0, 0, 0}, side_kappa = 0.0;
+    if (!mls_foot(surfaces, 2, region, x, side_foot, side_normal, nullptr, &side_kappa))
+      return 0.0;
+    if (side_normal[0] * normal[0] + side_normal[1] * normal[1] < 0.9) return 0.0;
+    const double distance = std::hypot(side_foot[0] - foot[0], side_foot[1] - foot[1]);
     if (distance < 0.5 * h) return 0.0;
-    slope_sum += (sample.curvature - kappa) / distance;
+    slope_sum += (side_kappa - kappa) / distance;
     span += distance;
   }
   return 2.0 * slope_sum / span;
@@ -439,11 +440,10 @@ SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters&
     const Particles& sorted = surfaces.sorted();
     std::vector<double> feet(3 * particles.owned), normals(3 * particles.owned);
     std::vector<char> moved(particles.owned, 0);
-    // Of the particles that go on: sum of |foot - x|^2, and per region the sum of the normal
-    // moves (foot - x) . n and their count, so that the region's mean normal move comes off
-    // the RMS (below).
-    double moved_squared = 0.0;
-    std::vector<double> normal_moves(2 * static_cast<size_t>(region_count), 0.0);
+    // Of the particles that go on: per region the sum of the normal moves (foot - x) . n and
+    // their count, so that the region's mean normal move comes off the RMS (below); last, the
+    // sum of |foot - x|^2. One vector, summed over the ranks at once.
+    std::vector<double> sums(2 * static_cast<size_t>(region_count) + 1, 0.0);
     for (int region = 0; region < region_count; ++region)
       for (size_t k = surfaces.begin(region); k < surfaces.end(region); ++k) {
         const size_t p = surfaces.origin(k);
@@ -474,9 +474,9 @@ SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters&
         if (!ok || d2 > 0.0625 * h * h) continue;  // more than h/4: keep the seeded point
         moved[p] = 1;
         if (!offset_removal || on_sheet) {
-          moved_squared += d2;
-          normal_moves[2 * region] += across;
-          normal_moves[2 * region + 1] += 1.0;
+          sums[2 * region] += across;
+          sums[2 * region + 1] += 1.0;
+          sums.back() += d2;
         }
         for (int d = 0; d < 3; ++d) feet[3 * p + d] = foot[d], normals[3 * p + d] = normal[d];
       }
@@ -500,13 +500,11 @@ SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters&
     // on), so every step ran its 8 passes, each flattening the mode a little more: kinetic-
     // energy peaks decayed at 5.62 per second over three periods (Basilisk 1.99); with the
     // kappa_ss term and this RMS, 0.48 after 5.1 passes a step (test_oscillating_drop).
-    normal_moves.push_back(moved_squared);
-    MPI_Allreduce(MPI_IN_PLACE, normal_moves.data(), static_cast<int>(normal_moves.size()),
-                  MPI_DOUBLE, MPI_SUM, grid.comm());
-    moved_squared = normal_moves.back();
-    double roughness = moved_squared, counted = 0.0;
+    MPI_Allreduce(MPI_IN_PLACE, sums.data(), static_cast<int>(sums.size()), MPI_DOUBLE, MPI_SUM,
+                  grid.comm());
+    double roughness = sums.back(), counted = 0.0;
     for (int region = 0; region < region_count; ++region) {
-      const double sum = normal_moves[2 * region], count = normal_moves[2 * region + 1];
+      const double sum = sums[2 * region], count = sums[2 * region + 1];
       if (count > 0.0) roughness -= sum * sum / count;
       counted += count;
     }

@@ -103,7 +103,8 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& trac
 // owned particles only.
 // Given `offset_removal`, each foot on a liquid-gas interface moves back by the quadratic
 // fit's own offset from a surface of its curvature (c kappa^3 r^4 outside a convex one, plus
-// c kappa_ss r^4 / 3 in 2D for the curvature's variation along the arc; grid_to_particles.cpp). The settle of every step needs it there: the offset adds up pass
+// c kappa_ss r^4 / 3 in 2D for the curvature's variation along the arc;
+// grid_to_particles.cpp). The settle of every step needs it there: the offset adds up pass
 // after pass (the mode-2 drop at D/h 12.8 grew by 2.7e-5 of its area a pass, and divergence
 // control's source against that growth raised its frequency). Gas-gas films keep the fitted
 // feet: their curvature is low (the offset below 2e-5 h a pass at 128^2), and taking it off
