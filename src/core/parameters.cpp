@@ -4,7 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "mlsls/core/error.hpp"
 
@@ -107,6 +110,25 @@ const char* const kNumericOptions[] = {"-dim",
                                        "-tracking_settle_tolerance",
                                        "-tracking_min_fragment_radius",
                                        "-tracking_min_pocket_radius"};
+
+// A relative input file named in an options file (-scene_sphere_file) is looked up in the
+// working directory first, then next to each -options_file of the command line, so that
+//   mpirun -n 2 /path/to/mlsls -options_file /path/to/inputs/droplet_and_bubbles_2d.opts
+// finds the CSV beside the .opts file from any directory. Unchanged when found nowhere (the
+// reader's error then names the path as given).
+std::string resolve_input_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty() || fs::path(path).is_absolute() || fs::exists(path)) return path;
+  int argc = 0;
+  char** argv = nullptr;
+  if (PetscGetArgs(&argc, &argv) != 0) return path;
+  for (int a = 1; a + 1 < argc; ++a) {
+    if (std::string(argv[a]) != "-options_file") continue;
+    const fs::path candidate = fs::path(argv[a + 1]).parent_path() / path;
+    if (fs::exists(candidate)) return candidate.string();
+  }
+  return path;
+}
 
 void check_numeric_values() {
   for (const char* name : kNumericOptions) {
@@ -338,9 +360,11 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
     char path[PETSC_MAX_PATH_LEN] = "";
     PetscBool set = PETSC_FALSE;
     PetscCall(PetscOptionsString("-scene_sphere_file",
-                                 "CSV of spheres: x,y[,z],r[,phase[,vx,vy[,vz]]] per line", nullptr,
-                                 path, path, sizeof(path), &set));
-    if (set) s.sphere_file = path;
+                                 "CSV of spheres: x,y[,z],r[,phase[,vx,vy[,vz]]] per line; a "
+                                 "relative path from the working directory, else beside the "
+                                 "-options_file",
+                                 nullptr, path, path, sizeof(path), &set));
+    if (set) s.sphere_file = resolve_input_file(path);
   }
   PetscCall(PetscOptionsHasName(nullptr, nullptr, "-scene_bubbles", &pack_option_set));
   if (!pack_option_set)

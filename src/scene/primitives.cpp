@@ -35,7 +35,9 @@ bool parse_number(const std::string& text, double& value) {
 std::vector<Primitive> read_sphere_file(const std::string& path, int dim, Phase default_phase) {
   std::ifstream in(path);
   if (!in)
-    throw InputError("-scene_sphere_file: cannot open '" + path + "': " + std::strerror(errno));
+    throw InputError("-scene_sphere_file: cannot open '" + path + "': " + std::strerror(errno) +
+                     " (a relative path is looked up from the working directory, then beside "
+                     "each -options_file)");
   std::vector<Primitive> spheres;
   std::string line;
   int line_number = 0;

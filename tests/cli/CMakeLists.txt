@@ -46,6 +46,18 @@ mlsls_cli_error(volume_control_range "-volume_control_steps: must be 0 \\(off\\)
                 -volume_control_steps 2)
 mlsls_cli_error(volume_control_damping_range "-volume_control_damping: must lie in \\[0.7, 20\\]"
                 -volume_control_damping 0.5)
+# A relative -scene_sphere_file in an options file is found beside that file from any working
+# directory (the inputs/ scenes name their CSV so).
+file(WRITE ${CLI_DIR}/scene_files/spheres.csv "x,y,r,phase\n0.5,0.5,0.2,liquid\n")
+file(WRITE ${CLI_DIR}/scene_files/relative.opts
+     "-scene primitives\n-scene_sphere_file spheres.csv\n-grid_cells 16\n-flow 0\n")
+add_test(NAME cli.sphere_file_beside_options_file
+         COMMAND ${RUN} -options_file ${CLI_DIR}/scene_files/relative.opts -output_dir
+                 ${CLI_DIR}/out_sphere_file_beside_options_file
+         WORKING_DIRECTORY ${CLI_DIR})
+set_tests_properties(cli.sphere_file_beside_options_file PROPERTIES
+                     PASS_REGULAR_EXPRESSION "16 x 16, h = [0-9.e-]+ m, 2 regions"
+                     FAIL_REGULAR_EXPRESSION "error")
 # PETSc's solve-time viewers of the pressure KSP are options like any other (KSPSolve reads
 # them after the check for unused options).
 add_test(NAME cli.pressure_converged_reason
