@@ -64,6 +64,8 @@ target_compile_definitions(test_oscillating_drop PRIVATE MLSLS_SOURCE_DIR="${CMA
 # The inviscid capillary wave runs inputs/validation/capillary_wave_2d.opts from the source tree.
 mlsls_add_mpi_test(test_capillary_wave SOURCES validation/test_capillary_wave.cpp)
 target_compile_definitions(test_capillary_wave PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# A water drop translating through air: the gas keeps its own tangential velocity.
+mlsls_add_mpi_test(test_translating_drop SOURCES validation/test_translating_drop.cpp)
 # Hysing's rising bubble (case 1, h = 1/40) runs inputs/validation/rising_bubble_case1.opts.
 mlsls_add_mpi_test(test_rising_bubble SOURCES validation/test_rising_bubble.cpp)
 target_compile_definitions(test_rising_bubble PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

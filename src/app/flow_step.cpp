@@ -7,7 +7,8 @@
 //   J_f = k gamma kappa              surface-tension jumps from the MLS curvature at x_theta
 //   s_i                              divergence control: a source per region (Kim 2007)
 //   u^{n+1} = u* - dt/rho_f (grad p - J)   with div u^{n+1} = 0   (flow/pressure_projection)
-//   u^{n+1} on gas faces next to the liquid = the liquid's extrapolation (flow/velocity_extension)
+//   u^{n+1} on gas faces next to the liquid += the normal part of the liquid's extrapolation,
+//   which the particles move through (flow/velocity_extension)
 // The interfaces then move with u^{n+1} (track_interfaces).
 #include <algorithm>
 #include <cmath>
@@ -166,16 +167,26 @@ void Simulation::solve_flow() {
   } catch (const StepFailure& failure) {
     throw StepFailure(std::string("stage projection: ") + failure.what());
   }
+  particles_use_extension_ = extension;
   if (extension) {
-    // The gas faces next to the liquid take its linear extrapolation: the particles, and the
-    // faces the interface sweeps next, then carry the liquid's velocity, not the gas's
-    // (velocity_extension.hpp). One layer: with two, an earlier form of the advection damped
-    // the mode-2 drop alike (0.656 against 0.655 per second).
+    // The particles move through the liquid's linear extrapolation over the gas faces next to
+    // it, so that they carry the liquid's velocity, not the gas's; those gas faces take its
+    // normal part only and keep their own tangential velocity (velocity_extension.hpp). One
+    // layer: with two, an earlier form of the advection damped the mode-2 drop alike (0.656
+    // against 0.655 per second). Mode-2 drop at D/h 12.8, six kinetic-energy peaks: damping
+    // 0.17 per second with the whole extrapolation on those faces, -0.31 with its normal part
+    // (omega +0.60%, +0.72%); without the particles' extension 1.54.
     Vec liquid = nullptr;
     MLSLS_CALL(DMGetGlobalVector(grid_->face_dm(), &liquid));
     mark_faces_of_class(face_phase_, static_cast<int>(Phase::liquid), liquid);
-    extend_face_velocity(*grid_, 1, Extrapolation::linear, liquid, face_velocity_);
+    MLSLS_CALL(VecCopy(face_velocity_, particle_velocity_));
+    extend_face_velocity(*grid_, 1, Extrapolation::linear, liquid, particle_velocity_);
     MLSLS_CALL(DMRestoreGlobalVector(grid_->face_dm(), &liquid));
+    if (p.velocity_extension_tangential)
+      MLSLS_CALL(VecCopy(particle_velocity_, face_velocity_));
+    else
+      add_normal_part_of_extension(*grid_, regions_, phi_, chi_, particle_velocity_,
+                                   face_velocity_);
   }
   solver_iterations_ = stats.iterations;
   solver_round_off_stop_ = stats.round_off_stop;

@@ -46,6 +46,7 @@ Simulation::Simulation(MPI_Comm comm, const Parameters& parameters)
   if (parameters_.flow) {
     create(grid_->face_dm(), "face_density", &face_density_);
     create(grid_->face_dm(), "face_phase", &face_phase_);
+    create(grid_->face_dm(), "particle_velocity", &particle_velocity_);
     create(grid_->face_dm(), "face_jump", &face_jump_);
     create(grid_->cell_dm(), "target_divergence", &target_divergence_);
     PressureProjectionParameters pressure;
@@ -68,7 +69,7 @@ Simulation::~Simulation() {
   projection_.reset();
   viscous_.reset();
   for (Vec* v : {&chi_, &phi_, &pressure_, &density_, &face_velocity_, &cell_velocity_,
-                 &face_density_, &face_phase_, &face_jump_, &target_divergence_, &good_.chi, &good_.phi,
+                 &face_density_, &face_phase_, &particle_velocity_, &face_jump_, &target_divergence_, &good_.chi, &good_.phi,
                  &good_.face_velocity, &good_.pressure, &good_.level_sets})
     VecDestroy(v);
 }
@@ -216,7 +217,8 @@ void Simulation::track_interfaces() {
   // 4.2.1: particles move with u_G, then go to the ranks owning their new cells.
   double start = MPI_Wtime();
   MLSLS_CALL(PetscLogStagePush(stage_advect_particles_));
-  advect_particles(*grid_, face_velocity_, dt_, particles_);
+  advect_particles(*grid_, particles_use_extension_ ? particle_velocity_ : face_velocity_, dt_,
+                   particles_);
   exchange_->migrate(particles_);
   MLSLS_CALL(PetscLogStagePop());
   stage_seconds_.advect_particles += MPI_Wtime() - start;

@@ -306,6 +306,13 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
                                "projection (0: one field for all phases)",
                                nullptr, extension, &extension, nullptr));
     p.velocity_extension = extension == PETSC_TRUE;
+    PetscBool tangential = p.velocity_extension_tangential ? PETSC_TRUE : PETSC_FALSE;
+    PetscCall(PetscOptionsBool("-velocity_extension_tangential",
+                               "With -velocity_extension: the gas faces next to the liquid take "
+                               "the whole of its extrapolation, tangential part too (0: its "
+                               "normal part; the particles read the whole)",
+                               nullptr, tangential, &tangential, nullptr));
+    p.velocity_extension_tangential = tangential == PETSC_TRUE;
     PetscBool unbiased = p.curvature_remove_fit_bias ? PETSC_TRUE : PETSC_FALSE;
     PetscCall(PetscOptionsBool("-curvature_remove_fit_bias",
                                "Remove the quadratic MLS fit's own curvature bias, "

@@ -171,6 +171,10 @@ class Simulation {
   PetscLogStage stage_viscosity_ = 0;
   Vec face_density_ = nullptr;       // rho_f of the projection
   Vec face_phase_ = nullptr;         // the phase carrying most of each face's mass
+  // With the velocity extension: u with the liquid's extrapolation over the gas faces next to
+  // it, which the particles move through (flow_step.cpp).
+  Vec particle_velocity_ = nullptr;
+  bool particles_use_extension_ = false;  // this step's
   Vec face_jump_ = nullptr;          // [p] = k gamma kappa on interface faces
   Vec target_divergence_ = nullptr;  // per cell: its region's divergence-control source
   PetscInt solver_iterations_ = 0;

@@ -111,6 +111,11 @@ struct Parameters {
   // false: one field for all phases (the inviscid mode-2 drop's energy then decays 20 times
   // faster).
   bool velocity_extension = true;
+  // With the extension, the gas faces next to the liquid take the whole of the liquid's
+  // extrapolation after the projection, its tangential part too (as before 2026-12-23): the
+  // inviscid gas is then held to the liquid's tangential velocity there, and a translating
+  // drop sheds vorticity into it every step. false (default): the normal part only.
+  bool velocity_extension_tangential = false;
   // Steps one pressure preconditioner may serve while the face densities change
   // (PressureProjectionParameters::reuse_steps); 0: rebuilt whenever they change.
   PetscInt pressure_reuse_steps = 0;

@@ -8,14 +8,20 @@
 // step use the extension (with a viscosity the velocity is continuous across the interface):
 //   - advect_velocity_by_class advects each phase with its own velocity, extended over the
 //     faces its traces read;
-//   - after the projection, the gas faces next to the liquid take the liquid's linear
-//     extrapolation. The particles and the next step's gas faces then move with the liquid.
-//     The gas there is light and under-resolved, and the next projection settles it.
+//   - after the projection the particles move through the liquid's linear extrapolation over
+//     the gas faces next to it, so that they carry the liquid's velocity; those gas faces
+//     take only the extrapolation's normal part (add_normal_part_of_extension), the gas
+//     keeping its own tangential velocity. Taking the whole of it, as these faces did before,
+//     held the gas next to the liquid to the liquid's tangential velocity every step, a
+//     no-slip wall in an inviscid gas: each step shed vorticity into it, and the air around a
+//     water drop translating at 0.5 m/s (2D, R = 20 cells) sped up from 0.73 to 2.1 m/s in
+//     0.02 s while the drop slowed from 0.49 to 0.44 m/s (tests/flow/test_translating_drop).
 #pragma once
 
 #include <petscvec.h>
 
 #include "mlsls/grid/grid.hpp"
+#include "mlsls/grid/regions.hpp"
 
 namespace mlsls {
 
@@ -32,6 +38,15 @@ enum class Extrapolation {
 // unknown, and the faces on the domain's walls keep their values (u.n = 0 on a closed wall).
 void extend_face_velocity(const Grid& grid, int layers, Extrapolation extrapolation, Vec known,
                           Vec face_velocity);
+
+// face_velocity += (Delta . n) n_c on each face where Delta = extended - face_velocity is not
+// zero: of an extension over the gas faces next to the liquid, only the part along the
+// interface's normal n (the gradient of the signed distance, phi_G with the liquid's sign
+// turned, by central differences at the face). Delta's other components at a face are the
+// mean of the changed faces of that component on the face's two cells. Both vectors are
+// global vectors of grid.face_dm(); phi and chi global vectors of grid.cell_dm().
+void add_normal_part_of_extension(const Grid& grid, const RegionTable& regions, Vec phi, Vec chi,
+                                  Vec extended, Vec face_velocity);
 
 // known = 1 where face_class (a global vector of grid.face_dm()) holds the class c, else 0.
 void mark_faces_of_class(Vec face_class, int c, Vec known);
