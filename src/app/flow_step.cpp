@@ -25,6 +25,7 @@ namespace mlsls {
 
 void Simulation::solve_flow() {
   const Parameters& p = parameters_;
+  particles_use_extension_ = false;  // set once this step's particle_velocity_ is filled
   double start = MPI_Wtime();
   MLSLS_CALL(PetscLogStagePush(stage_advect_velocity_));
   // Reverting to semi-Lagrangian where MacCormack leaves the stencil's bounds (Selle et al.
@@ -167,7 +168,6 @@ void Simulation::solve_flow() {
   } catch (const StepFailure& failure) {
     throw StepFailure(std::string("stage projection: ") + failure.what());
   }
-  particles_use_extension_ = extension;
   if (extension) {
     // The particles move through the liquid's linear extrapolation over the gas faces next to
     // it, so that they carry the liquid's velocity, not the gas's; those gas faces take its
@@ -182,11 +182,12 @@ void Simulation::solve_flow() {
     MLSLS_CALL(VecCopy(face_velocity_, particle_velocity_));
     extend_face_velocity(*grid_, 1, Extrapolation::linear, liquid, particle_velocity_);
     MLSLS_CALL(DMRestoreGlobalVector(grid_->face_dm(), &liquid));
-    if (p.velocity_extension_tangential)
+    if (p.velocity_extension_whole)
       MLSLS_CALL(VecCopy(particle_velocity_, face_velocity_));
     else
       add_normal_part_of_extension(*grid_, regions_, phi_, chi_, particle_velocity_,
                                    face_velocity_);
+    particles_use_extension_ = true;
   }
   solver_iterations_ = stats.iterations;
   solver_round_off_stop_ = stats.round_off_stop;

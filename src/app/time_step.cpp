@@ -46,6 +46,13 @@ Simulation::TimeStep Simulation::compute_time_step() const {
   double max_speed = 0.0;
   if (p.prescribed_velocity == PrescribedVelocity::none) {
     MLSLS_CALL(VecNorm(face_velocity_, NORM_INFINITY, &max_speed));
+    if (particles_use_extension_) {
+      // The particles moved through the liquid's extrapolation over the gas faces next to it
+      // (flow_step.cpp), which may be faster there than the faces' own normal part.
+      double particle_speed = 0.0;
+      MLSLS_CALL(VecNorm(particle_velocity_, NORM_INFINITY, &particle_speed));
+      max_speed = std::max(max_speed, particle_speed);
+    }
   } else {
     // The speed over the whole step, not at its start: the vortex and deformation fields
     // scale with cos(pi t / T) and vanish at t = T / 2, where a step sized by the field at its

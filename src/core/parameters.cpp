@@ -111,21 +111,24 @@ const char* const kNumericOptions[] = {"-dim",
                                        "-tracking_min_fragment_radius",
                                        "-tracking_min_pocket_radius"};
 
-// A relative input file named in an options file (-scene_sphere_file) is looked up in the
-// working directory first, then next to each -options_file of the command line, so that
+// A relative input file (-scene_sphere_file) is looked up in the working directory first, then
+// next to each -options_file of the command line (the first that holds it; not files named
+// in PETSC_OPTIONS, .petscrc or inside another options file), so that
 //   mpirun -n 2 /path/to/mlsls -options_file /path/to/inputs/droplet_and_bubbles_2d.opts
 // finds the CSV beside the .opts file from any directory. Unchanged when found nowhere (the
 // reader's error then names the path as given).
 std::string resolve_input_file(const std::string& path) {
   namespace fs = std::filesystem;
-  if (path.empty() || fs::path(path).is_absolute() || fs::exists(path)) return path;
+  std::error_code error;  // an unreadable directory reads as "not there", never throws
+  if (path.empty() || fs::path(path).is_absolute() || fs::is_regular_file(path, error))
+    return path;
   int argc = 0;
   char** argv = nullptr;
   if (PetscGetArgs(&argc, &argv) != 0) return path;
   for (int a = 1; a + 1 < argc; ++a) {
     if (std::string(argv[a]) != "-options_file") continue;
     const fs::path candidate = fs::path(argv[a + 1]).parent_path() / path;
-    if (fs::exists(candidate)) return candidate.string();
+    if (fs::is_regular_file(candidate, error)) return candidate.string();
   }
   return path;
 }
@@ -306,13 +309,13 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
                                "projection (0: one field for all phases)",
                                nullptr, extension, &extension, nullptr));
     p.velocity_extension = extension == PETSC_TRUE;
-    PetscBool tangential = p.velocity_extension_tangential ? PETSC_TRUE : PETSC_FALSE;
-    PetscCall(PetscOptionsBool("-velocity_extension_tangential",
+    PetscBool whole = p.velocity_extension_whole ? PETSC_TRUE : PETSC_FALSE;
+    PetscCall(PetscOptionsBool("-velocity_extension_whole",
                                "With -velocity_extension: the gas faces next to the liquid take "
-                               "the whole of its extrapolation, tangential part too (0: its "
-                               "normal part; the particles read the whole)",
-                               nullptr, tangential, &tangential, nullptr));
-    p.velocity_extension_tangential = tangential == PETSC_TRUE;
+                               "the whole of its extrapolation, tangential part too, as before "
+                               "2026-12-23 (0: its normal part; the particles read the whole)",
+                               nullptr, whole, &whole, nullptr));
+    p.velocity_extension_whole = whole == PETSC_TRUE;
     PetscBool unbiased = p.curvature_remove_fit_bias ? PETSC_TRUE : PETSC_FALSE;
     PetscCall(PetscOptionsBool("-curvature_remove_fit_bias",
                                "Remove the quadratic MLS fit's own curvature bias, "

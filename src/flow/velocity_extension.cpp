@@ -111,12 +111,15 @@ void add_normal_part_of_extension(const Grid& grid, const RegionTable& regions, 
           }
           for (int d = 0; d < dim; ++d) {
             if (d == c) continue;
-            for (const PetscInt* cell : cells_of_face)
-              for (int side = -1; side <= 1; side += 2) {
-                PetscInt r[3] = {cell[0], cell[1], cell[2]};
-                r[d] += side;
-                n[d] += 0.25 * side * signed_distance(r);
-              }
+            for (const PetscInt* cell : cells_of_face) {
+              // Central difference over the cells on either side, one-sided at a wall.
+              PetscInt plus[3] = {cell[0], cell[1], cell[2]},
+                       minus[3] = {cell[0], cell[1], cell[2]};
+              plus[d] = std::min<PetscInt>(plus[d] + 1, grid.cells()[d] - 1);
+              minus[d] = std::max<PetscInt>(minus[d] - 1, 0);
+              const PetscInt span = plus[d] - minus[d];
+              if (span > 0) n[d] += 0.5 * (signed_distance(plus) - signed_distance(minus)) / span;
+            }
             // Delta_d: the mean over the changed d-faces of the face's two cells.
             double sum = 0.0;
             int count = 0;

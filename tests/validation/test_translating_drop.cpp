@@ -1,8 +1,8 @@
 // A water drop translating through air (density ratio 833, inviscid, no gravity): 2D, R = 8 mm
 // in a 0.1 m box at 256^2 (R = 20 cells), 0.5 m/s, gamma 0.0728, for 0.02 s (the drop moves
-// 51 cells). In potential flow around a moving cylinder the air's speed at the drop is the
+// 26 cells). In potential flow around a moving cylinder the air's speed at the drop is the
 // drop's own, U. The gas faces next to the liquid once took the whole of the liquid's
-// extrapolation after each projection, tangential part too (-velocity_extension_tangential,
+// extrapolation after each projection, tangential part too (-velocity_extension_whole,
 // flow/velocity_extension.hpp): held to the drop's tangential velocity, a no-slip wall in an
 // inviscid gas, the air shed vorticity every step and sped up in kicks each time the
 // interface crossed a cell, to 4.9 U (1.9 m/s at the end); with the normal part only it stays

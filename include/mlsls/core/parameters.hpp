@@ -115,7 +115,7 @@ struct Parameters {
   // extrapolation after the projection, its tangential part too (as before 2026-12-23): the
   // inviscid gas is then held to the liquid's tangential velocity there, and a translating
   // drop sheds vorticity into it every step. false (default): the normal part only.
-  bool velocity_extension_tangential = false;
+  bool velocity_extension_whole = false;
   // Steps one pressure preconditioner may serve while the face densities change
   // (PressureProjectionParameters::reuse_steps); 0: rebuilt whenever they change.
   PetscInt pressure_reuse_steps = 0;
