@@ -2,7 +2,8 @@
 // advected exactly, a shear flow stays steady, MacCormack converges at second order and
 // semi-Lagrangian at first, the limiter creates no extrema, free-slip walls keep second
 // order, and the result is the same on any rank count; the velocity extension continues a
-// linear field exactly and leaves the walls alone.
+// linear field exactly and leaves the walls alone, and its normal part goes to the gas faces
+// normal to the interface only.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include "mlsls/flow/advect_velocity.hpp"
 #include "mlsls/flow/velocity_extension.hpp"
 #include "mlsls/grid/grid.hpp"
+#include "mlsls/grid/regions.hpp"
 #include "support/test_support.hpp"
 
 namespace mlsls {
@@ -465,6 +467,56 @@ TEST(VelocityExtension, ContinuesALinearFieldOverItsLayers) {
     EXPECT_LT(worst, 1e-12) << (extrapolation == Extrapolation::linear ? "linear" : "constant");
     EXPECT_EQ(wrong, 0);
   }
+}
+
+// The normal part of an extension (add_normal_part_of_extension): liquid left of x = 0.5 (a
+// rank border on 2 and 4 ranks), gas right of it, so n = (1, 0). The gas x-faces next to the
+// liquid (x = 0.5 + h) and y-faces (the first gas column) are "extended" by (1, 2): the
+// x-faces, normal to the interface, take the whole of their change, the y-faces, along it,
+// keep the gas's value; every other face is left alone.
+TEST(VelocityExtension, GasFacesTakeTheNormalPartOfTheLiquidsExtrapolation) {
+  Problem problem("-dim 2 -grid_cells 16");
+  const Grid& grid = problem.grid;
+  const double h = grid.h();
+  RegionTable regions;
+  regions.rows().resize(2);
+  regions[0].id = 0, regions[0].phase = Phase::gas;
+  regions[1].id = 1, regions[1].phase = Phase::liquid;
+  Vec phi = nullptr, chi = nullptr, extended = nullptr;
+  MLSLS_CALL(DMCreateGlobalVector(grid.cell_dm(), &phi));
+  MLSLS_CALL(DMCreateGlobalVector(grid.cell_dm(), &chi));
+  MLSLS_CALL(VecDuplicate(problem.u, &extended));
+  {
+    PetscInt s[3] = {0, 0, 0}, m[3] = {1, 1, 1};
+    MLSLS_CALL(DMDAGetCorners(grid.cell_dm(), &s[0], &s[1], &s[2], &m[0], &m[1], &m[2]));
+    PetscScalar *f = nullptr, *r = nullptr;
+    MLSLS_CALL(VecGetArray(phi, &f));
+    MLSLS_CALL(VecGetArray(chi, &r));
+    for (PetscInt j = 0, n = 0; j < m[1]; ++j)
+      for (PetscInt i = 0; i < m[0]; ++i, ++n) {
+        const double x = (s[0] + i + 0.5) * h;
+        f[n] = -std::fabs(x - 0.5);  // phi_G <= 0 on both sides
+        r[n] = x < 0.5 ? 1.0 : 0.0;
+      }
+    MLSLS_CALL(VecRestoreArray(phi, &f));
+    MLSLS_CALL(VecRestoreArray(chi, &r));
+  }
+  const FaceField gas = [](int c, const auto&) { return c == 0 ? 0.3 : 0.7; };
+  auto next_to_liquid = [&](int c, const std::array<double, 3>& x) {
+    return c == 0 ? std::fabs(x[0] - (0.5 + h)) < 1e-9 : std::fabs(x[0] - (0.5 + 0.5 * h)) < 1e-9;
+  };
+  fill(grid, problem.u, gas);
+  for_each_face(grid, extended, [&](int c, const auto& p, double& value) {
+    const std::array<double, 3> x = grid.face_centre(c, p[0], p[1], p[2]);
+    const bool wall = p[c] == 0 || p[c] == grid.cells()[c];
+    value = gas(c, x) + (next_to_liquid(c, x) && !wall ? (c == 0 ? 1.0 : 2.0) : 0.0);
+  });
+  add_normal_part_of_extension(grid, regions, phi, chi, extended, problem.u);
+  const Error e = error_to(grid, problem.u, [&](int c, const std::array<double, 3>& x) {
+    return gas(c, x) + (c == 0 && next_to_liquid(c, x) ? 1.0 : 0.0);
+  });
+  EXPECT_LT(e.max, 1e-12);
+  for (Vec* v : {&phi, &chi, &extended}) MLSLS_CALL(VecDestroy(v));
 }
 
 }  // namespace
