@@ -168,7 +168,10 @@ void Simulation::solve_flow() {
   } catch (const StepFailure& failure) {
     throw StepFailure(std::string("stage projection: ") + failure.what());
   }
-  if (extension) {
+  // A scene of gas regions only (the soap foams) has no liquid face to extend from.
+  const bool any_liquid = std::any_of(regions_.rows().begin(), regions_.rows().end(),
+                                      [](const Region& r) { return r.phase == Phase::liquid; });
+  if (extension && any_liquid) {
     // The particles move through the liquid's linear extrapolation over the gas faces next to
     // it, so that they carry the liquid's velocity, not the gas's; those gas faces take its
     // normal part only and keep their own tangential velocity (velocity_extension.hpp). One

@@ -69,8 +69,9 @@ Simulation::~Simulation() {
   projection_.reset();
   viscous_.reset();
   for (Vec* v : {&chi_, &phi_, &pressure_, &density_, &face_velocity_, &cell_velocity_,
-                 &face_density_, &face_phase_, &particle_velocity_, &face_jump_, &target_divergence_, &good_.chi, &good_.phi,
-                 &good_.face_velocity, &good_.pressure, &good_.level_sets})
+                 &face_density_, &face_phase_, &particle_velocity_, &face_jump_,
+                 &target_divergence_, &good_.chi, &good_.phi, &good_.face_velocity,
+                 &good_.pressure, &good_.level_sets})
     VecDestroy(v);
 }
 

@@ -66,31 +66,26 @@ void add_normal_part_of_extension(const Grid& grid, const RegionTable& regions, 
                                   Vec extended, Vec face_velocity) {
   const int dim = grid.dim();
   DM faces = grid.face_dm(), cells = grid.cell_dm();
-  const LocalCopy before(faces, face_velocity, 0.0), after(faces, extended, 0.0);
+  Vec change = nullptr;  // Delta = extended - face_velocity, ghosted below
+  MLSLS_CALL(DMGetGlobalVector(faces, &change));
+  MLSLS_CALL(VecWAXPY(change, -1.0, face_velocity, extended));
+  const LocalCopy delta_of(faces, change, 0.0);
+  MLSLS_CALL(DMRestoreGlobalVector(faces, &change));
   const LocalCopy local_phi(cells, phi, 0.0), local_chi(cells, chi, -1.0);
   const ArrayBox owned = owned_box(faces, dim), face_box = ghosted_box(faces, dim),
                  cell_box = ghosted_box(cells, dim);
-  auto within = [&](const ArrayBox& box, const PetscInt(&q)[3]) {
-    for (int d = 0; d < dim; ++d)
-      if (q[d] < box.start[d] || q[d] >= box.start[d] + box.size[d]) return false;
-    return true;
-  };
-  // The signed distance at cell q (clamped to the domain), < 0 in the liquid.
-  bool known = true;
+  // The signed distance at cell q clamped to the domain (within the ghosts of any owned
+  // face's neighbours), < 0 in the liquid.
   auto signed_distance = [&](PetscInt(&q)[3]) {
     for (int d = 0; d < dim; ++d) q[d] = std::clamp<PetscInt>(q[d], 0, grid.cells()[d] - 1);
-    if (!within(cell_box, q)) return known = false, 0.0;
-    const long region = std::lround(PetscRealPart(local_chi.values()[cell_box.index(q)]));
-    if (region < 0 || region >= static_cast<long>(regions.size())) return known = false, 0.0;
-    const double value = PetscRealPart(local_phi.values()[cell_box.index(q)]);
-    return regions[static_cast<size_t>(region)].phase == Phase::liquid ? value : -value;
+    const PetscInt cell = cell_box.index(q);
+    const double value = PetscRealPart(local_phi.values()[cell]);
+    const long region = std::lround(PetscRealPart(local_chi.values()[cell]));
+    return has_phase(regions, region, Phase::liquid) ? value : -value;
   };
-  // Delta of component c at face point q; false where the extension left it.
-  auto change = [&](int c, const PetscInt(&q)[3], double* delta) {
-    if (!within(face_box, q)) return false;
-    const PetscInt f = dim * face_box.index(q) + c;
-    *delta = PetscRealPart(after.values()[f]) - PetscRealPart(before.values()[f]);
-    return *delta != 0.0;
+  // Delta of component c at face point q (0 where the extension left the face).
+  auto delta_at = [&](int c, const PetscInt(&q)[3]) {
+    return PetscRealPart(delta_of.values()[dim * face_box.index(q) + c]);
   };
   PetscScalar* u = nullptr;
   MLSLS_CALL(VecGetArray(face_velocity, &u));
@@ -100,42 +95,39 @@ void add_normal_part_of_extension(const Grid& grid, const RegionTable& regions, 
       for (q[0] = owned.start[0]; q[0] < owned.start[0] + owned.size[0]; ++q[0])
         for (int c = 0; c < dim; ++c) {
           double delta[3] = {0, 0, 0};
-          if (!change(c, q, &delta[c])) continue;
+          delta[c] = delta_at(c, q);
+          if (delta[c] == 0.0) continue;
           const PetscInt lower[3] = {q[0] - (c == 0), q[1] - (c == 1), q[2] - (c == 2)};
           const PetscInt* const cells_of_face[2] = {q, lower};
           double n[3] = {0, 0, 0};
-          known = true;
           {
             PetscInt a[3] = {q[0], q[1], q[2]}, b[3] = {lower[0], lower[1], lower[2]};
             n[c] = signed_distance(a) - signed_distance(b);
           }
           for (int d = 0; d < dim; ++d) {
             if (d == c) continue;
+            double sum = 0.0;  // Delta_d: the mean over the changed d-faces of the two cells
+            int count = 0;
             for (const PetscInt* cell : cells_of_face) {
-              // Central difference over the cells on either side, one-sided at a wall.
+              // n_d: central difference over the cells on either side, one-sided at a wall.
               PetscInt plus[3] = {cell[0], cell[1], cell[2]},
                        minus[3] = {cell[0], cell[1], cell[2]};
               plus[d] = std::min<PetscInt>(plus[d] + 1, grid.cells()[d] - 1);
               minus[d] = std::max<PetscInt>(minus[d] - 1, 0);
               const PetscInt span = plus[d] - minus[d];
               if (span > 0) n[d] += 0.5 * (signed_distance(plus) - signed_distance(minus)) / span;
-            }
-            // Delta_d: the mean over the changed d-faces of the face's two cells.
-            double sum = 0.0;
-            int count = 0;
-            for (const PetscInt* cell : cells_of_face)
               for (int up = 0; up <= 1; ++up) {
                 PetscInt r[3] = {cell[0], cell[1], cell[2]};
                 r[d] += up;
-                double value = 0.0;
-                if (change(d, r, &value)) sum += value, ++count;
+                const double value = delta_at(d, r);
+                if (value != 0.0) sum += value, ++count;
               }
+            }
             if (count > 0) delta[d] = sum / count;
           }
           double length = 0.0, along = 0.0;
           for (int d = 0; d < dim; ++d) length += n[d] * n[d], along += delta[d] * n[d];
-          if (!known || !(length > 0.0)) continue;  // no normal: the face keeps the gas's value
-          u[dim * owned.index(q) + c] += along * n[c] / length;
+          if (length > 0.0) u[dim * owned.index(q) + c] += along * n[c] / length;
         }
   MLSLS_CALL(VecRestoreArray(face_velocity, &u));
 }

@@ -15,7 +15,8 @@
 //     held the gas next to the liquid to the liquid's tangential velocity every step, a
 //     no-slip wall in an inviscid gas: each step shed vorticity into it, and the air around a
 //     water drop translating at 0.5 m/s (2D, R = 20 cells) sped up from 0.73 to 2.45 m/s in
-//     0.02 s while the drop slowed from 0.49 to 0.44 m/s (tests/validation/test_translating_drop).
+//     0.02 s while the drop slowed from 0.49 to 0.44 m/s
+//     (tests/validation/test_translating_drop).
 #pragma once
 
 #include <petscvec.h>
@@ -42,9 +43,9 @@ void extend_face_velocity(const Grid& grid, int layers, Extrapolation extrapolat
 // face_velocity += (Delta . n) n_c on each face where Delta = extended - face_velocity is not
 // zero: of an extension over the gas faces next to the liquid, only the part along the
 // interface's normal n (the gradient of the signed distance, phi_G with the gas's sign turned,
-// by central differences at the face; one-sided at walls). Delta's other components at a face are the
-// mean of the changed faces of that component on the face's two cells. Both vectors are
-// global vectors of grid.face_dm(); phi and chi global vectors of grid.cell_dm().
+// by central differences at the face; one-sided at walls). Delta's other components at a face
+// are the mean of the changed faces of that component on the face's two cells. Both vectors
+// are global vectors of grid.face_dm(); phi and chi global vectors of grid.cell_dm().
 void add_normal_part_of_extension(const Grid& grid, const RegionTable& regions, Vec phi, Vec chi,
                                   Vec extended, Vec face_velocity);
 
