@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "mlsls/core/error.hpp"
+#include "mlsls/flow/pressure_projection.hpp"
 #include "sphere_index.hpp"
 
 namespace mlsls {
@@ -322,8 +323,19 @@ void build_scene(const Scene& scene, const Parameters& p, const Grid& grid, Regi
   MLSLS_CALL(VecRestoreArray(phi, &phi_array));
   MLSLS_CALL(VecRestoreArray(chi, &chi_array));
 
-  // Face velocities: the initial velocity of the region at the face centre; zero normal
-  // velocity on the walls.
+  // Face velocities: each face's momentum is its two cells' (the mass-weighted mean of their
+  // regions' velocities, with the density mixing of the projection, flow/pressure_projection:
+  // rho_f = theta rho_L + (1 - theta) rho_U); where both cells lie in one region, that
+  // region's velocity at the face centre; zero normal velocity on the walls. A face the
+  // interface crosses carries mostly the liquid's mass; given the gas's zero there, a water
+  // drop translating at 0.5 m/s (R = 20 cells) started 2% slow (R = 10 cells: 3.5%).
+  auto density_of = [&](size_t region) {
+    const Phase phase = region == 0 ? scene.ambient_phase : scene.primitives[region - 1].phase;
+    return phase == Phase::liquid ? p.liquid_density : p.gas_density;
+  };
+  auto velocity_of = [&](size_t region, int c) {
+    return region == 0 ? 0.0 : scene.primitives[region - 1].velocity[c];
+  };
   PetscInt fs[3] = {0, 0, 0}, fm[3] = {1, 1, 1};
   MLSLS_CALL(DMDAGetCorners(grid.face_dm(), &fs[0], &fs[1], &fs[2], &fm[0], &fm[1], &fm[2]));
   if (dim == 2) {
@@ -344,8 +356,21 @@ void build_scene(const Scene& scene, const Parameters& p, const Grid& grid, Regi
             if (d != c && index3[d] == grid.cells()[d]) exists = false;
           const bool wall = index3[c] == 0 || index3[c] == grid.cells()[c];
           if (exists && !wall) {
-            const size_t region = region_at(grid.face_centre(c, i, j, k));
-            if (region > 0) value = scene.primitives[region - 1].velocity[c];
+            std::array<PetscInt, 3> lower = {i, j, k};
+            --lower[c];
+            const std::array<double, 3> x_L = grid.cell_centre(lower[0], lower[1], lower[2]),
+                                        x_U = grid.cell_centre(i, j, k);
+            const size_t region_L = region_at(x_L), region_U = region_at(x_U);
+            if (region_L == region_U) {
+              value = velocity_of(region_at(grid.face_centre(c, i, j, k)), c);
+            } else {
+              const double theta =
+                  lower_side_fraction(level_set_at(x_L, region_L), level_set_at(x_U, region_U));
+              const double mass_L = theta * density_of(region_L),
+                           mass_U = (1.0 - theta) * density_of(region_U);
+              value = (mass_L * velocity_of(region_L, c) + mass_U * velocity_of(region_U, c)) /
+                      (mass_L + mass_U);
+            }
           }
           u[dim * local + c] = value;
         }
