@@ -1,4 +1,6 @@
 // The flow stage of the time step (paper 5.1, with -flow), in the paper's order:
+//   u^n on the faces the liquid took over since the last step = the liquid's own, extended
+//                                    (flow/velocity_extension)
 //   u* = advect(u^n)                 MacCormack, each phase by itself (flow/advect_velocity)
 //   u* += dt g                       gravity
 //   rho_f                            face densities by the length fraction theta
@@ -48,16 +50,12 @@ void Simulation::solve_flow() {
   // 2.12 -3.20%, ratio 1 2.25 +8.5% / 1.66 -3.5%.
   const bool extension =
       p.velocity_extension && !viscous_ && p.gas_density <= 0.1 * p.liquid_density;
-  // The faces the liquid took over since the last projection (its cells ahead of the
-  // interface) start from the liquid's velocity, extended constant over the faces it held then
-  // (face_phase_ still says which); they held the gas's tangential velocity.
-  Vec liquid_before = nullptr, liquid_extended = nullptr;
+  // The faces the liquid took over since the last projection start from the liquid's own
+  // velocity (start_taken_faces_from_their_class); face_phase_ still holds the last step's.
+  Vec phase_before = nullptr;
   if (extension && extended_before && !p.velocity_extension_whole) {
-    MLSLS_CALL(DMGetGlobalVector(grid_->face_dm(), &liquid_before));
-    MLSLS_CALL(DMGetGlobalVector(grid_->face_dm(), &liquid_extended));
-    mark_faces_of_class(face_phase_, static_cast<int>(Phase::liquid), liquid_before);
-    MLSLS_CALL(VecCopy(face_velocity_, liquid_extended));
-    extend_face_velocity(*grid_, 1, Extrapolation::constant, liquid_before, liquid_extended);
+    MLSLS_CALL(DMGetGlobalVector(grid_->face_dm(), &phase_before));
+    MLSLS_CALL(VecCopy(face_phase_, phase_before));
   }
   compute_face_density(*grid_, phi_, chi_, regions_.densities(), face_density_,
                        extension ? face_phase_ : nullptr);
@@ -71,20 +69,10 @@ void Simulation::solve_flow() {
       phase[f] = region < 0 ? -1.0 : static_cast<double>(regions_[region].phase);
     }
     MLSLS_CALL(VecRestoreArray(face_phase_, &phase));
-    if (liquid_extended) {
-      const PetscScalar *extended = nullptr, *k = nullptr;
-      PetscScalar* u = nullptr;
-      MLSLS_CALL(VecGetArrayRead(liquid_extended, &extended));
-      MLSLS_CALL(VecGetArrayRead(face_phase_, &k));
-      MLSLS_CALL(VecGetArray(face_velocity_, &u));
-      for (PetscInt f = 0; f < n; ++f)
-        if (std::lround(PetscRealPart(k[f])) == static_cast<long>(Phase::liquid))
-          u[f] = extended[f];
-      MLSLS_CALL(VecRestoreArray(face_velocity_, &u));
-      MLSLS_CALL(VecRestoreArrayRead(face_phase_, &k));
-      MLSLS_CALL(VecRestoreArrayRead(liquid_extended, &extended));
-      MLSLS_CALL(DMRestoreGlobalVector(grid_->face_dm(), &liquid_extended));
-      MLSLS_CALL(DMRestoreGlobalVector(grid_->face_dm(), &liquid_before));
+    if (phase_before) {
+      start_taken_faces_from_their_class(*grid_, phase_before, face_phase_,
+                                         static_cast<int>(Phase::liquid), face_velocity_);
+      MLSLS_CALL(DMRestoreGlobalVector(grid_->face_dm(), &phase_before));
     }
     advect_velocity_by_class(*grid_, advection, dt_, face_phase_, 2, face_velocity_);
   } else {

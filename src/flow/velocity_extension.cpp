@@ -144,4 +144,29 @@ void mark_faces_of_class(Vec face_class, int c, Vec known) {
   MLSLS_CALL(VecRestoreArrayRead(face_class, &k));
 }
 
+void start_taken_faces_from_their_class(const Grid& grid, Vec class_before, Vec class_now, int c,
+                                        Vec face_velocity) {
+  DM dm = grid.face_dm();
+  Vec known = nullptr, extended = nullptr;
+  MLSLS_CALL(DMGetGlobalVector(dm, &known));
+  MLSLS_CALL(DMGetGlobalVector(dm, &extended));
+  mark_faces_of_class(class_before, c, known);
+  MLSLS_CALL(VecCopy(face_velocity, extended));
+  extend_face_velocity(grid, 1, Extrapolation::constant, known, extended);
+  PetscInt n = 0;
+  MLSLS_CALL(VecGetLocalSize(face_velocity, &n));
+  const PetscScalar *now = nullptr, *value = nullptr;
+  PetscScalar* u = nullptr;
+  MLSLS_CALL(VecGetArrayRead(class_now, &now));
+  MLSLS_CALL(VecGetArrayRead(extended, &value));
+  MLSLS_CALL(VecGetArray(face_velocity, &u));
+  for (PetscInt f = 0; f < n; ++f)
+    if (std::lround(PetscRealPart(now[f])) == c) u[f] = value[f];  // unchanged where it was c
+  MLSLS_CALL(VecRestoreArray(face_velocity, &u));
+  MLSLS_CALL(VecRestoreArrayRead(extended, &value));
+  MLSLS_CALL(VecRestoreArrayRead(class_now, &now));
+  MLSLS_CALL(DMRestoreGlobalVector(dm, &extended));
+  MLSLS_CALL(DMRestoreGlobalVector(dm, &known));
+}
+
 }  // namespace mlsls

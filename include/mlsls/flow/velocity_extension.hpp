@@ -4,8 +4,10 @@
 // flows meet with opposite tangential velocities. Interpolated across the interface, u then
 // mixes the two, and a face the interface sweeps keeps the other phase's velocity. On the
 // inviscid mode-2 drop at density ratio 1000 (D/h 12.8) this made the kinetic-energy peaks
-// decay at 3.6 per second; Basilisk's rate there is 0.91. Two places of an inviscid scene's
+// decay at 3.6 per second; Basilisk's rate there is 0.91. Three places of an inviscid scene's
 // step use the extension (with a viscosity the velocity is continuous across the interface):
+//   - the faces the liquid took over since the last step start from its velocity
+//     (start_taken_faces_from_their_class);
 //   - advect_velocity_by_class advects each phase with its own velocity, extended over the
 //     faces its traces read;
 //   - after the projection the particles move through the liquid's linear extrapolation over
@@ -51,5 +53,17 @@ void add_normal_part_of_extension(const Grid& grid, const RegionTable& regions, 
 
 // known = 1 where face_class (a global vector of grid.face_dm()) holds the class c, else 0.
 void mark_faces_of_class(Vec face_class, int c, Vec known);
+
+// The faces that class c took over since class_before was set (class_now == c, class_before
+// != c: the liquid's faces ahead of its moving interface) start from class c's own velocity,
+// face_velocity extended constant by one layer over the faces of class_before's other
+// classes. Left as they were, they carried the other phase's tangential velocity into
+// their first advection (at a translating drop's flanks the air's -U in the lab frame, the
+// drop's +U), and the water drop of test_translating_drop slowed by 5% in 0.02 s. Constant,
+// not linear: the linear extrapolation's noise, fed into the liquid a cell at a time, grew
+// kicks at 256^2 (8.8 U, pieces shed). class_before and class_now: global vectors of
+// grid.face_dm() as mark_faces_of_class reads them; face_velocity updated in place.
+void start_taken_faces_from_their_class(const Grid& grid, Vec class_before, Vec class_now, int c,
+                                        Vec face_velocity);
 
 }  // namespace mlsls
