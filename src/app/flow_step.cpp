@@ -52,6 +52,8 @@ void Simulation::solve_flow() {
       p.velocity_extension && !viscous_ && p.gas_density <= 0.1 * p.liquid_density;
   // The faces the liquid took over since the last projection start from the liquid's own
   // velocity (start_taken_faces_from_their_class); face_phase_ still holds the last step's.
+  // The liquid's only: the gas's faces too, the translating drop's air stayed within 1.33 U
+  // instead of 1.37 U, but the 2D life cycle of a bubble stopped at t = 0.386 s, not 0.452 s.
   Vec phase_before = nullptr;
   if (extension && extended_before && !p.velocity_extension_whole) {
     MLSLS_CALL(DMGetGlobalVector(grid_->face_dm(), &phase_before));
