@@ -129,6 +129,52 @@ TEST(Scene, FieldsDoNotDependOnTheRankCount) {
       "-scene_radius_max 0.08 -scene_liquid_below 0.8");
 }
 
+// A face between a cell of a moving liquid disk and one of the gas at rest starts with its
+// two cells' momentum, theta rho_l v / (theta rho_l + (1 - theta) rho_g), theta the lower
+// cell's share of the face by the exact distances (the projection's density mixing); faces
+// with both cells on one side take that side's velocity. Fails with the velocity at the face
+// centre, which gave the interface faces outside the disk the gas's zero (the translating
+// drop started 2% slow). The same on any rank count.
+TEST(Scene, InterfaceFacesStartWithTheirCellsMomentum) {
+  const int n = 32;
+  const double r = 0.2, v[2] = {0.3, -0.7}, rho_l = 1000.0, rho_g = 1.2, h = 1.0 / n;
+  const std::string options =
+      "-grid_cells 32 -scene primitives -scene_spheres 0.5,0.5,0.2 "
+      "-scene_sphere_velocities 0.3,-0.7 -scene_sphere_phase liquid -scene_ambient_phase gas "
+      "-liquid_density 1000 -gas_density 1.2";
+  const SceneFields f = build(options, PETSC_COMM_WORLD);
+  ASSERT_EQ(f.velocity.size(), 2u * (n + 1) * (n + 1));
+  // Signed distance to the circle at cell (i, j)'s centre, < 0 inside.
+  auto distance = [&](int i, int j) {
+    return std::hypot((i + 0.5) * h - 0.5, (j + 0.5) * h - 0.5) - r;
+  };
+  double worst = 0.0;
+  int mixed = 0;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i)
+      for (int c = 0; c < 2; ++c) {
+        const int index[2] = {i, j};
+        if (index[1 - c] == n) continue;                  // no face there
+        if (index[c] == 0 || index[c] == n) continue;     // walls: zero normal velocity
+        const int li = c == 0 ? i - 1 : i, lj = c == 1 ? j - 1 : j;
+        const double d_L = distance(li, lj), d_U = distance(i, j);
+        double expected = 0.0;
+        if ((d_L < 0) == (d_U < 0)) {
+          expected = d_L < 0 ? v[c] : 0.0;
+        } else {
+          ++mixed;
+          const double theta = std::fabs(d_L) / (std::fabs(d_L) + std::fabs(d_U));
+          const double m_L = theta * (d_L < 0 ? rho_l : rho_g);
+          const double m_U = (1.0 - theta) * (d_U < 0 ? rho_l : rho_g);
+          expected = ((d_L < 0 ? m_L : m_U) * v[c]) / (m_L + m_U);
+        }
+        worst = std::max(worst, std::fabs(f.velocity[2 * (i + (n + 1) * j) + c] - expected));
+      }
+  EXPECT_GT(mixed, 40);  // the interface crosses about (2 pi r / h) (4 / pi) = 51 faces (48)
+  EXPECT_LT(worst, 1e-12);
+  check_rank_independence(options);
+}
+
 TEST(Scene, RandomPackIsReproducibleAndNonOverlapping) {
   const std::array<double, 3> lo = {0, 0, 0}, hi = {1, 1, 1};
   const double gap = 0.002;
