@@ -4,8 +4,9 @@
 # 12.8, 25.6 and in 3D at D/h 12.8 (the box [0.25, 0.75]^3 at 32^3), and the 2D liquid-gas
 # scenes of inputs/ to their end or the time limit. Everything comes back as one
 # $OUT/liquid-gas.tar.gz: each run's log, energy.csv and regions.csv (every 2 steps for the
-# drops, first and last for the scenes). Analyse the drops with scripts/mode2_energy.py. All at once they
-# load the 16 cores to 2-6 s a step for the scenes; WHAT picks: drops, scenes or all.
+# drops, first and last for the scenes). Analyse the drops with scripts/mode2_energy.py.
+# All at once they load the 16 cores to 2-6 s a step for the scenes; WHAT picks: drops,
+# scenes or all.
 #   bash scripts/device-liquid-gas.sh [SECONDS] [WHAT]
 # (pack first: ../shared/device/pack-runtime.sh .device build/bin/mlsls -- inputs)
 source "$(dirname "$0")/device-common.sh"
