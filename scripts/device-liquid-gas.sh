@@ -19,12 +19,16 @@ run() {  # name ranks options...
   local name=$1 ranks=$2
   shift 2
   (start=$(date +%s)
-   timeout "$limit" mpirun --oversubscribe -n "$ranks" mlsls "$@" -output_dir "$runs/$name" > "$runs/$name.log" 2>&1
-   echo "$name ranks $ranks rc $? $(( $(date +%s) - start )) s: $(tail -1 "$runs/$name.log" | cut -c1-200)" \
+   timeout "$limit" mpirun --oversubscribe -n "$ranks" mlsls "$@" -output_dir "$runs/$name" \
+     > "$runs/$name.log" 2>&1
+   status=$?
+   echo "$name ranks $ranks rc $status $(( $(date +%s) - start )) s:" \
+     "$(tail -1 "$runs/$name.log" | cut -c1-200)" \
      >> "$runs/summary.txt") &
 }
 if [ "$what" != scenes ]; then
-  drop2d="-options_file $inputs/validation/oscillating_drop_2d.opts -end_time 0.5 -output_every 2"
+  drop2d="-options_file $inputs/validation/oscillating_drop_2d.opts -end_time 0.5"
+  drop2d="$drop2d -output_every 2"
   run drop2d_32 1 $drop2d -grid_cells 32
   run drop2d_64 1 $drop2d -grid_cells 64
   run drop2d_128 4 $drop2d -grid_cells 128
@@ -42,4 +46,6 @@ if [ "$what" != drops ]; then
 fi
 wait
 cat $runs/summary.txt | tee "$out/summary.txt"
-(cd $runs && tar czf "$out/liquid-gas.tar.gz" summary.txt *.log */energy.csv */regions.csv)
+# Runs stopped before their first output have no csv files.
+(cd $runs && tar czf "$out/liquid-gas.tar.gz" summary.txt *.log \
+   $(ls */energy.csv */regions.csv 2>/dev/null))

@@ -27,7 +27,7 @@ namespace mlsls {
 
 void Simulation::solve_flow() {
   const Parameters& p = parameters_;
-  const bool extended_before = particles_use_extension_;
+  const bool last_phases_known = particles_use_extension_;  // face_phase_: last step's
   particles_use_extension_ = false;  // set once this step's particle_velocity_ is filled
   double start = MPI_Wtime();
   MLSLS_CALL(PetscLogStagePush(stage_advect_velocity_));
@@ -51,11 +51,14 @@ void Simulation::solve_flow() {
   const bool extension =
       p.velocity_extension && !viscous_ && p.gas_density <= 0.1 * p.liquid_density;
   // The faces the liquid took over since the last projection start from the liquid's own
-  // velocity (start_taken_faces_from_their_class); face_phase_ still holds the last step's.
-  // The liquid's only: the gas's faces too, the translating drop's air stayed within 1.33 U
-  // instead of 1.37 U, but the 2D life cycle of a bubble stopped at t = 0.386 s, not 0.452 s.
+  // velocity (start_taken_faces_from_their_class); face_phase_ still holds the last step's
+  // phases. With -velocity_extension_whole those faces already hold the liquid's whole
+  // extrapolation. Only the liquid's: doing the gas's too kept the translating drop's air
+  // within 1.33 U (not 1.37 U) but stopped the 2D life cycle of a bubble at t = 0.386 s
+  // instead of 0.452 s. Not after a restart (face_phase_ is not checkpointed): its first step
+  // leaves those faces as they are.
   Vec phase_before = nullptr;
-  if (extension && extended_before && !p.velocity_extension_whole) {
+  if (extension && last_phases_known && !p.velocity_extension_whole) {
     MLSLS_CALL(DMGetGlobalVector(grid_->face_dm(), &phase_before));
     MLSLS_CALL(VecCopy(face_phase_, phase_before));
   }

@@ -323,19 +323,25 @@ void build_scene(const Scene& scene, const Parameters& p, const Grid& grid, Regi
   MLSLS_CALL(VecRestoreArray(phi, &phi_array));
   MLSLS_CALL(VecRestoreArray(chi, &chi_array));
 
-  // Face velocities: each face's momentum is its two cells' (the mass-weighted mean of their
-  // regions' velocities, with the density mixing of the projection, flow/pressure_projection:
-  // rho_f = theta rho_L + (1 - theta) rho_U); where both cells lie in one region, that
-  // region's velocity at the face centre; zero normal velocity on the walls. A face the
-  // interface crosses carries mostly the liquid's mass; given the gas's zero there, a water
-  // drop translating at 0.5 m/s (R = 20 cells) started 2% slow (R = 10 cells: 3.5%).
-  auto density_of = [&](size_t region) {
-    const Phase phase = region == 0 ? scene.ambient_phase : scene.primitives[region - 1].phase;
-    return phase == Phase::liquid ? p.liquid_density : p.gas_density;
-  };
-  auto velocity_of = [&](size_t region, int c) {
-    return region == 0 ? 0.0 : scene.primitives[region - 1].velocity[c];
-  };
+  // The region table (its statistics come later).
+  std::vector<Region>& rows = regions.rows();
+  rows.assign(scene.primitives.size() + 1, Region{});
+  for (size_t i = 0; i < rows.size(); ++i) {
+    Region& row = rows[i];
+    row.id = static_cast<PetscInt>(i);
+    row.phase = i == 0 ? scene.ambient_phase : scene.primitives[i - 1].phase;
+    row.density = row.phase == Phase::liquid ? p.liquid_density : p.gas_density;
+    row.origin = i == 0 ? "ambient" : scene.primitives[i - 1].label;
+    if (i > 0) row.velocity = scene.primitives[i - 1].velocity;
+  }
+
+  // Face velocities: a face whose two cells lie in different regions starts with their
+  // momentum, the mass-weighted mean of the regions' velocities with the projection's density
+  // mixing (flow/pressure_projection: rho_f = theta rho_L + (1 - theta) rho_U); any other face
+  // takes the velocity of the region at its centre (a region thinner than a cell may hold it);
+  // zero normal velocity on the walls. A face the interface crosses carries mostly the
+  // liquid's mass; given the gas's zero there, as the face-centre rule did, a water drop
+  // translating at 0.5 m/s (R = 20 cells) started 2% slow (R = 10 cells: 3.5%).
   PetscInt fs[3] = {0, 0, 0}, fm[3] = {1, 1, 1};
   MLSLS_CALL(DMDAGetCorners(grid.face_dm(), &fs[0], &fs[1], &fs[2], &fm[0], &fm[1], &fm[2]));
   if (dim == 2) {
@@ -362,13 +368,13 @@ void build_scene(const Scene& scene, const Parameters& p, const Grid& grid, Regi
                                         x_U = grid.cell_centre(i, j, k);
             const size_t region_L = region_at(x_L), region_U = region_at(x_U);
             if (region_L == region_U) {
-              value = velocity_of(region_at(grid.face_centre(c, i, j, k)), c);
+              value = rows[region_at(grid.face_centre(c, i, j, k))].velocity[c];
             } else {
               const double theta =
                   lower_side_fraction(level_set_at(x_L, region_L), level_set_at(x_U, region_U));
-              const double mass_L = theta * density_of(region_L),
-                           mass_U = (1.0 - theta) * density_of(region_U);
-              value = (mass_L * velocity_of(region_L, c) + mass_U * velocity_of(region_U, c)) /
+              const double mass_L = theta * rows[region_L].density,
+                           mass_U = (1.0 - theta) * rows[region_U].density;
+              value = (mass_L * rows[region_L].velocity[c] + mass_U * rows[region_U].velocity[c]) /
                       (mass_L + mass_U);
             }
           }
@@ -377,17 +383,6 @@ void build_scene(const Scene& scene, const Parameters& p, const Grid& grid, Regi
       }
   MLSLS_CALL(VecRestoreArray(face_velocity, &u));
 
-  // The region table, then its statistics.
-  std::vector<Region>& rows = regions.rows();
-  rows.assign(scene.primitives.size() + 1, Region{});
-  for (size_t i = 0; i < rows.size(); ++i) {
-    Region& row = rows[i];
-    row.id = static_cast<PetscInt>(i);
-    row.phase = i == 0 ? scene.ambient_phase : scene.primitives[i - 1].phase;
-    row.density = row.phase == Phase::liquid ? p.liquid_density : p.gas_density;
-    row.origin = i == 0 ? "ambient" : scene.primitives[i - 1].label;
-    if (i > 0) row.velocity = scene.primitives[i - 1].velocity;
-  }
 }
 
 }  // namespace mlsls

@@ -519,43 +519,52 @@ TEST(VelocityExtension, GasFacesTakeTheNormalPartOfTheLiquidsExtrapolation) {
   for (Vec* v : {&phi, &chi, &extended}) MLSLS_CALL(VecDestroy(v));
 }
 
-// A liquid (class 1) left of x = 0.5 moves one cell to the right: the faces it takes over
-// (centres in [0.5, 0.5 + h)) start from its velocity (1, 2), the gas's faces keep (0.3, 0.7),
-// wall faces keep their condition. Fails if the taken faces keep the gas's velocity (the
-// translating drop's slowdown) or if any other face changes.
+// A liquid left of x = 0.5 moves one cell to the right in the lower half (rows j < 8): the
+// faces it takes over there (centres in [0.5, 0.5 + h), y < 0.5) start from its velocity
+// (1, 2); in the upper half the same faces, extended over but still gas, keep the gas's
+// (0.3, 0.7), as do all other gas faces; wall faces keep their condition. Fails if the taken
+// faces keep the gas's velocity (the translating drop's slowdown) or if any other face changes.
 TEST(VelocityExtension, FacesTheLiquidTakesOverStartFromItsVelocity) {
   Problem problem("-dim 2 -grid_cells 16");
   const Grid& grid = problem.grid;
   const double h = grid.h();
+  const double liquid_class = static_cast<double>(Phase::liquid),
+               gas_class = static_cast<double>(Phase::gas);
   Vec before = nullptr, now = nullptr;
   MLSLS_CALL(VecDuplicate(problem.u, &before));
   MLSLS_CALL(VecDuplicate(problem.u, &now));
-  auto liquid_left_of = [&](double edge) {
-    return [&grid, edge](int c, const auto& p, double& value) {
-      value = grid.face_centre(c, p[0], p[1], p[2])[0] < edge - 1e-9 ? 1.0 : 0.0;
+  MLSLS_CALL(VecSet(before, -1.0));  // as compute_face_density: -1 where no face is
+  MLSLS_CALL(VecSet(now, -1.0));
+  auto moved = [&](const std::array<double, 3>& x) { return x[1] < 0.5 - 1e-9; };
+  auto liquid_left_of = [&](bool advanced) {
+    return [&, advanced](int c, const auto& p, double& value) {
+      const std::array<double, 3> x = grid.face_centre(c, p[0], p[1], p[2]);
+      const double edge = advanced && moved(x) ? 0.5 + h : 0.5;
+      value = x[0] < edge - 1e-9 ? liquid_class : gas_class;
     };
   };
-  for_each_face(grid, before, liquid_left_of(0.5));
-  for_each_face(grid, now, liquid_left_of(0.5 + h));
+  for_each_face(grid, before, liquid_left_of(false));
+  for_each_face(grid, now, liquid_left_of(true));
   const std::array<double, 2> liquid = {1.0, 2.0}, gas = {0.3, 0.7};
   auto initial = [&](int c, const std::array<double, 3>& x) {
     return x[0] < 0.5 - 1e-9 ? liquid[c] : gas[c];
   };
   fill(grid, problem.u, initial);
-  start_taken_faces_from_their_class(grid, before, now, 1, problem.u);
+  start_taken_faces_from_their_class(grid, before, now, static_cast<int>(Phase::liquid),
+                                     problem.u);
   double worst = 0.0;
   long long taken = 0;
   for_each_face(grid, problem.u, [&](int c, const auto& p, double& value) {
     const std::array<double, 3> x = grid.face_centre(c, p[0], p[1], p[2]);
     const bool wall = p[c] == 0 || p[c] == grid.cells()[c];
-    const bool is_taken = !wall && x[0] > 0.5 - 1e-9 && x[0] < 0.5 + h - 1e-9;
+    const bool is_taken = !wall && moved(x) && x[0] > 0.5 - 1e-9 && x[0] < 0.5 + h - 1e-9;
     taken += is_taken;
     worst = std::max(worst, std::fabs(value - (is_taken ? liquid[c] : initial(c, x))));
   });
   long long total = taken;
   MPI_Allreduce(MPI_IN_PLACE, &total, 1, MPI_LONG_LONG, MPI_SUM, PETSC_COMM_WORLD);
   MPI_Allreduce(MPI_IN_PLACE, &worst, 1, MPI_DOUBLE, MPI_MAX, PETSC_COMM_WORLD);
-  EXPECT_EQ(total, 16 + 15);  // x-faces on x = 0.5, y-faces of the column right of it
+  EXPECT_EQ(total, 8 + 7);  // x-faces on x = 0.5 and y-faces right of it, below y = 0.5
   EXPECT_LT(worst, 1e-14);
   for (Vec* v : {&before, &now}) MLSLS_CALL(VecDestroy(v));
 }
