@@ -335,13 +335,18 @@ void build_scene(const Scene& scene, const Parameters& p, const Grid& grid, Regi
     if (i > 0) row.velocity = scene.primitives[i - 1].velocity;
   }
 
-  // Face velocities: a face whose two cells lie in different regions starts with their
-  // momentum, the mass-weighted mean of the regions' velocities with the projection's density
-  // mixing (flow/pressure_projection: rho_f = theta rho_L + (1 - theta) rho_U); any other face
-  // takes the velocity of the region at its centre (a region thinner than a cell may hold it);
-  // zero normal velocity on the walls. A face the interface crosses carries mostly the
-  // liquid's mass; given the gas's zero there, as the face-centre rule did, a water drop
-  // translating at 0.5 m/s (R = 20 cells) started 2% slow (R = 10 cells: 3.5%).
+  // Face velocities: a face whose two cells lie in regions of different densities starts
+  // with their momentum, the mass-weighted mean of the regions' velocities with the
+  // projection's density mixing (flow/pressure_projection: rho_f = theta rho_L + (1 - theta)
+  // rho_U); any other face takes the velocity of the region at its centre (a region thinner
+  // than a cell may hold it); zero normal velocity on the walls. A face a liquid-gas interface
+  // crosses carries mostly the liquid's mass; given the gas's zero there, as the face-centre
+  // rule did, a water drop translating at 0.5 m/s (R = 20 cells) started 2% slow (R = 10
+  // cells: 3.5%). Between equal densities both rules sample the same jump to first order, and
+  // the face-centre rule keeps the soap bubbles' collisions as they were: the length-weighted
+  // mean moved the 3D head-on pair's worst volume from 5.4% to 1.95%, but the settled 3D four
+  // bubbles (test_foam_3d, 32^3) from 2.74% to 5.55% off 120 degrees, another outcome of a
+  // collision that amplifies any change.
   PetscInt fs[3] = {0, 0, 0}, fm[3] = {1, 1, 1};
   MLSLS_CALL(DMDAGetCorners(grid.face_dm(), &fs[0], &fs[1], &fs[2], &fm[0], &fm[1], &fm[2]));
   if (dim == 2) {
@@ -367,7 +372,7 @@ void build_scene(const Scene& scene, const Parameters& p, const Grid& grid, Regi
             const std::array<double, 3> x_L = grid.cell_centre(lower[0], lower[1], lower[2]),
                                         x_U = grid.cell_centre(i, j, k);
             const size_t region_L = region_at(x_L), region_U = region_at(x_U);
-            if (region_L == region_U) {
+            if (region_L == region_U || rows[region_L].density == rows[region_U].density) {
               value = rows[region_at(grid.face_centre(c, i, j, k))].velocity[c];
             } else {
               const double theta =

@@ -1,12 +1,13 @@
 // Two 3D soap bubbles meeting head-on, the 3D four bubbles' hard case (VALIDATION.md "Flow"): r =
 // 0.15 m at 32^3 (4.8 cells), 0.5 m/s each, inviscid, through the forming of their film and their
 // rebound to t = 1 s. A bubble's volume is conserved; the divergence control holds it within a few
-// percent through the collision at this resolution (at worst 1.95% on 1, 2 and 4 ranks since the
-// scene's faces start with their two cells' momentum; 5.4%, 3.9% and 3.7% with the velocity at the
-// face centre, the collision amplifying round-off). The bar is 10%, so that this sensitivity does
-// not decide it: before the gas regions' inside values were capped by the last step's indicator
-// (levelset/particles_to_grid), the ambient's collapsed gap claimed the bubbles' cells and one
-// bubble flooded the other, 3.3 times its volume at t = 0.67 s, 22 at 1 s.
+// percent through the collision at this resolution (at worst 5.4%, 3.9% and 3.7% on 1, 2 and 4
+// ranks: the collision amplifies round-off; 1.95% on each with the faces between the bubbles and
+// the ambient starting from the length-weighted mean of their cells' velocities, scene/scene.cpp).
+// The bar is 10%, so that this sensitivity does not decide it: before the gas regions' inside
+// values were capped by the last step's indicator (levelset/particles_to_grid), the ambient's
+// collapsed gap claimed the bubbles' cells and one bubble flooded the other, 3.3 times its volume
+// at t = 0.67 s, 22 at 1 s.
 #include <gtest/gtest.h>
 
 #include <cmath>
