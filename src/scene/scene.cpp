@@ -344,9 +344,9 @@ void build_scene(const Scene& scene, const Parameters& p, const Grid& grid, Regi
   // rule did, a water drop translating at 0.5 m/s (R = 20 cells) started 2% slow (R = 10
   // cells: 3.5%). Between equal densities both rules sample the same jump to first order, and
   // the face-centre rule keeps the soap bubbles' collisions as they were: the length-weighted
-  // mean moved the 3D head-on pair's worst volume from 5.4% to 1.95%, but the settled 3D four
-  // bubbles (test_foam_3d, 32^3) from 2.74% to 5.55% off 120 degrees, another outcome of a
-  // collision that amplifies any change.
+  // mean left the 3D head-on pair's worst volume at 1.95% (1.96%), but moved the settled 3D
+  // four bubbles (test_foam_3d, 32^3) from 2.74% to 5.55% off 120 degrees, another outcome of
+  // a collision that amplifies any change.
   PetscInt fs[3] = {0, 0, 0}, fm[3] = {1, 1, 1};
   MLSLS_CALL(DMDAGetCorners(grid.face_dm(), &fs[0], &fs[1], &fs[2], &fm[0], &fm[1], &fm[2]));
   if (dim == 2) {

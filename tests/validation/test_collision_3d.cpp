@@ -1,9 +1,8 @@
 // Two 3D soap bubbles meeting head-on, the 3D four bubbles' hard case (VALIDATION.md "Flow"): r =
 // 0.15 m at 32^3 (4.8 cells), 0.5 m/s each, inviscid, through the forming of their film and their
 // rebound to t = 1 s. A bubble's volume is conserved; the divergence control holds it within a few
-// percent through the collision at this resolution (at worst 5.4%, 3.9% and 3.7% on 1, 2 and 4
-// ranks: the collision amplifies round-off; 1.95% on each with the faces between the bubbles and
-// the ambient starting from the length-weighted mean of their cells' velocities, scene/scene.cpp).
+// percent through the collision at this resolution (at worst 1.96% on 1 rank, 2026-12-23; the
+// collision amplifies round-off, and 5.4%, 3.9% and 3.7% on 1, 2 and 4 ranks were seen before).
 // The bar is 10%, so that this sensitivity does not decide it: before the gas regions' inside
 // values were capped by the last step's indicator (levelset/particles_to_grid), the ambient's
 // collapsed gap claimed the bubbles' cells and one bubble flooded the other, 3.3 times its volume
