@@ -63,6 +63,9 @@ if(MLSLS_WITH_CUDA)
   target_compile_definitions(mlsls_lib PUBLIC MLSLS_HAVE_CUDA=1)
   find_package(CUDAToolkit REQUIRED)
   target_link_libraries(mlsls_lib PUBLIC CUDA::cudart)
+  # No fused multiply-adds on the device: the host code (x86-64, no -march) has none either,
+  # so the kernels' IEEE arithmetic, and with it the tracking's answers, are the CPU's.
+  target_compile_options(mlsls_lib PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--fmad=false>)
 endif()
 
 add_executable(mlsls src/main.cpp)

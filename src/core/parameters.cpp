@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mlsls/core/error.hpp"
+#include "mlsls/mls/gpu.hpp"
 
 namespace mlsls {
 
@@ -25,6 +26,8 @@ namespace {
 
 const char* const kPhaseNames[] = {"liquid", "gas"};
 const char* const kSceneNames[] = {"four_bubbles", "primitives", "random_pack", "double_bubble"};
+const char* const kBackendNames[] = {"auto", "cpu", "gpu"};
+
 const char* const kVelocityNames[] = {"none", "solid_rotation", "single_vortex",
                                       "enright_deformation"};
 
@@ -441,6 +444,13 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
         "A gas piece that films bound (an ambient pocket that bubbles closed around) drains "
         "into the region around it below this equivalent radius (cells; 0: it stays)",
         nullptr, t.min_pocket_radius, &t.min_pocket_radius, nullptr));
+    PetscInt backend = static_cast<PetscInt>(t.backend);
+    PetscCall(PetscOptionsEList("-mls_backend",
+                                "Where the tracking's MLS fits run: auto (the GPU where the build "
+                                "has CUDA and a device is visible), cpu or gpu; the same answers",
+                                nullptr, kBackendNames, 3, kBackendNames[backend], &backend,
+                                nullptr));
+    t.backend = static_cast<TrackingParameters::Backend>(backend);
   }
   // Output and restart.
   {
@@ -477,6 +487,15 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
   if (help) return false;
 
   // Range checks: each names its option.
+  using Backend = TrackingParameters::Backend;
+  require(p.tracking.backend != Backend::gpu || mls::mls_gpu_available(),
+#ifdef MLSLS_HAVE_CUDA
+          "-mls_backend gpu: no CUDA device is visible to this rank");
+#else
+          "-mls_backend gpu: this build has no CUDA (configure with -DMLSLS_CUDA=ON where nvcc is)");
+#endif
+  p.tracking.gpu = p.tracking.backend == Backend::gpu ||
+                   (p.tracking.backend == Backend::automatic && mls::mls_gpu_available());
   require(p.dim == 2 || p.dim == 3, "-dim: must be 2 or 3, got " + std::to_string(p.dim));
   for (int d = 0; d < p.dim; ++d) {
     require(p.cells[d] >= 4,

@@ -444,13 +444,24 @@ SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters&
     // their count, so that the region's mean normal move comes off the RMS (below); last, the
     // sum of |foot - x|^2. One vector, summed over the ranks at once.
     std::vector<double> sums(2 * static_cast<size_t>(region_count) + 1, 0.0);
-    for (int region = 0; region < region_count; ++region)
+    for (int region = 0; region < region_count; ++region) {
+      // Every owned particle's fit of the region at once (on the GPU with -mls_backend gpu).
+      std::vector<size_t> fitted;
+      std::vector<double> points;
       for (size_t k = surfaces.begin(region); k < surfaces.end(region); ++k) {
+        if (surfaces.origin(k) >= particles.owned) continue;
+        fitted.push_back(k);
+        for (int d = 0; d < grid.dim(); ++d) points.push_back(sorted.position[d][k]);
+      }
+      const std::vector<mls::SurfaceResult> fits = surfaces.query_batch(region, points);
+      for (size_t f = 0; f < fitted.size(); ++f) {
+        const size_t k = fitted[f];
         const size_t p = surfaces.origin(k);
-        if (p >= particles.owned) continue;
-        double foot[3] = {0, 0, 0}, normal[3] = {0, 0, 0}, kappa = 0.0;
-        const double x[3] = {sorted.position[0][k], sorted.position[1][k], sorted.position[2][k]};
-        const bool ok = mls_foot(surfaces, grid.dim(), region, x, foot, normal, nullptr, &kappa);
+        double foot[3] = {0, 0, 0}, normal[3] = {0, 0, 0};
+        for (int d = 0; d < grid.dim(); ++d)
+          foot[d] = fits[f].foot[d], normal[d] = fits[f].normal[d];
+        const double kappa = fits[f].curvature;
+        const bool ok = mls::has_surface_geometry(static_cast<mls::SurfaceStatus>(fits[f].status));
         // Back onto the surface the fit stands for, not the fit's own offset from it.
         const bool on_sheet =
             offset_removal &&
@@ -480,6 +491,7 @@ SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters&
         }
         for (int d = 0; d < 3; ++d) feet[3 * p + d] = foot[d], normals[3 * p + d] = normal[d];
       }
+    }
     // All feet from the same particle positions (Jacobi), then moved together.
     particles.resize(particles.owned);
     for (size_t p = 0; p < particles.owned; ++p) {

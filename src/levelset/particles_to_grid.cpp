@@ -85,6 +85,22 @@ class Neighbourhood {
   ArrayBox box_;
 };
 
+// The fields of a batch result (RegionSurfaces::query_batch) that the loops below read, as
+// vectors.
+template <int Dim>
+struct SurfaceFit {
+  explicit SurfaceFit(const mls::SurfaceResult& r)
+      : status(static_cast<mls::SurfaceStatus>(r.status)),
+        signed_distance(r.signed_distance),
+        closest_particle(r.closest_particle) {
+    for (int d = 0; d < Dim; ++d) foot[d] = r.foot[d], normal[d] = r.normal[d];
+  }
+  mls::SurfaceStatus status;
+  double signed_distance;
+  int closest_particle;
+  mls::Vec<Dim> foot, normal;
+};
+
 // Algorithm 1 for every owned band cell of one region; slots updated in place.
 template <int Dim>
 void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionSurfaces& surfaces,
@@ -98,11 +114,19 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
   // owned particle. The grid's grad phi_i (paper 4.2.3) is only first-order accurate and
   // breaks down where a filament is a few cells thin; the MLS normal stays accurate there,
   // and the neighbour selection n_p . n_q > 0 of the next fits depends on it.
+  std::vector<size_t> fitted;  // sorted indices of the owned particles, in order
+  std::vector<double> points;
   for (size_t p = begin; p < end; ++p) {
     if (surfaces.origin(p) >= particles.owned) continue;
+    fitted.push_back(p);
+    for (int d = 0; d < Dim; ++d) points.push_back(sorted.position[d][p]);
+  }
+  const std::vector<mls::SurfaceResult> particle_fits = surfaces.query_batch(region, points);
+  for (size_t f = 0; f < fitted.size(); ++f) {
+    const size_t p = fitted[f];
+    const SurfaceFit<Dim> sample(particle_fits[f]);
     mls::Vec<Dim> x;
     for (int d = 0; d < Dim; ++d) x[d] = sorted.position[d][p];
-    const mls::SurfaceSample<Dim> sample = surfaces.query<Dim>(region, x);
     // A stray particle (no fit through it, or one passing more than h/2 away) would keep a
     // band of its own alive; it is marked and dropped by grid_to_particles.
     // So would a fit that turns the particle's advected normal by more than 60 degrees:
@@ -156,14 +180,22 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
   band.erase(std::unique(band.begin(), band.end()), band.end());
   const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];
   const int slot_count = slots_for_dimension(Dim);
+  points.clear();
   for (std::int64_t cell_key : band) {
+    const std::array<double, 3> centre = grid.cell_centre(
+        cell_key % grid.cells()[0], (cell_key / grid.cells()[0]) % grid.cells()[1],
+        cell_key / (static_cast<std::int64_t>(grid.cells()[0]) * grid.cells()[1]));
+    for (int d = 0; d < Dim; ++d) points.push_back(centre[d]);
+  }
+  const std::vector<mls::SurfaceResult> cell_fits = surfaces.query_batch(region, points);
+  for (size_t b = 0; b < band.size(); ++b) {
+    const std::int64_t cell_key = band[b];
     const PetscInt i = cell_key % grid.cells()[0];
     const PetscInt j = (cell_key / grid.cells()[0]) % grid.cells()[1];
     const PetscInt k = cell_key / (static_cast<std::int64_t>(grid.cells()[0]) * grid.cells()[1]);
-    const std::array<double, 3> centre = grid.cell_centre(i, j, k);
     mls::Vec<Dim> x;
-    for (int d = 0; d < Dim; ++d) x[d] = centre[d];
-    const mls::SurfaceSample<Dim> sample = surfaces.query<Dim>(region, x);
+    for (int d = 0; d < Dim; ++d) x[d] = points[b * Dim + d];
+    const SurfaceFit<Dim> sample(cell_fits[b]);
     if (sample.status == mls::SurfaceStatus::no_particle_in_range) continue;
     if (!mls::has_surface_geometry(sample.status)) ++stats.fallback_fits;
     if (std::fabs(sample.signed_distance) >= t.band * h) continue;

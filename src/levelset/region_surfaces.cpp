@@ -53,6 +53,8 @@ RegionSurfaces::RegionSurfaces(const Grid& grid, const TrackingParameters& t,
   for (size_t p : origin_) sorted_.append(all, p);
   for (size_t& p : origin_) p = source[p];
   start_ = sorted_.region_starts(region_count);
+  dim_ = grid.dim();
+  gpu_ = t.gpu;
   params_.fit_radius = t.mls_radius * grid.h();
   params_.closest_radius = t.band * grid.h();
   cell_lists_.resize(region_count);
@@ -62,6 +64,48 @@ RegionSurfaces::RegionSurfaces(const Grid& grid, const TrackingParameters& t,
     cell_lists_[region]->build_around_particles(grid.dim(), params_.fit_radius,
                                                 sorted_.view(begin(region), end(region)));
   }
+}
+
+RegionSurfaces::~RegionSurfaces() = default;
+
+std::vector<mls::SurfaceResult> RegionSurfaces::query_batch(int region,
+                                                            const std::vector<double>& points) const {
+  const size_t count = points.size() / static_cast<size_t>(dim_);
+  std::vector<mls::SurfaceResult> results(count);
+  if (count == 0) return results;
+  if (!has_particles(region)) {  // as query() on an empty region: no particle in range
+    for (mls::SurfaceResult& r : results) {
+      r = mls::SurfaceResult{};
+      r.closest_particle = -1;
+      r.status = static_cast<int>(mls::SurfaceStatus::no_particle_in_range);
+    }
+    return results;
+  }
+  // Structure of arrays, as the batch kernels read the points.
+  std::vector<double> coordinates(points.size());
+  for (size_t q = 0; q < count; ++q)
+    for (int d = 0; d < dim_; ++d) coordinates[d * count + q] = points[q * dim_ + d];
+  mls::QueryPoints queries;
+  queries.count = static_cast<int>(count);
+  for (int d = 0; d < dim_; ++d) queries.coordinate[d] = coordinates.data() + d * count;
+#ifdef MLSLS_HAVE_CUDA
+  if (gpu_) {
+    if (!device_) {  // every region's particles and cell list, once
+      device_ = std::make_unique<mls::GpuSurfaceSet>(dim_, sorted_.view(0, sorted_.size()));
+      device_slice_.assign(static_cast<size_t>(region_count()), -1);
+      for (int r = 0; r < region_count(); ++r)
+        if (has_particles(r))
+          device_slice_[r] = device_->add_slice(cell_lists_[r]->view(), static_cast<int>(begin(r)),
+                                                static_cast<int>(end(r) - begin(r)));
+    }
+    device_->query(device_slice_[region], queries, params_, results.data());
+    return results;
+  }
+#endif
+  mls::fit_and_project_batch(dim_, cell_lists_[region]->view(),
+                             sorted_.view(begin(region), end(region)), queries, params_,
+                             results.data());
+  return results;
 }
 
 }  // namespace mlsls

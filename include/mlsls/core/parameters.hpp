@@ -72,6 +72,13 @@ struct TrackingParameters {
   // all stay, as the ambient between four disks touching from the start must (test_tracking);
   // the 3D four bubbles' input sets 4.5.
   double min_pocket_radius = 0.0;
+  // Where the band cells' and particles' MLS fits of particles_to_grid and the settle run
+  // (-mls_backend): auto, the default, takes the GPU where the build has CUDA and a device
+  // is visible; gpu resolves to true then (read_parameters). The answers are the CPU's
+  // (mls/gpu.hpp).
+  enum class Backend { automatic, cpu, gpu };
+  Backend backend = Backend::automatic;
+  bool gpu = false;
 };
 
 struct Parameters {

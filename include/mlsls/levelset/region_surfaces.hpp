@@ -8,6 +8,8 @@
 
 #include "mlsls/core/parameters.hpp"
 #include "mlsls/grid/grid.hpp"
+#include "mlsls/mls/batch.hpp"
+#include "mlsls/mls/gpu.hpp"
 #include "mlsls/mls/signed_distance.hpp"
 #include "mlsls/particles/particles.hpp"
 
@@ -17,6 +19,7 @@ class RegionSurfaces {
  public:
   RegionSurfaces(const Grid& grid, const TrackingParameters& tracking, const Particles& particles,
                  int region_count);
+  ~RegionSurfaces();
 
   int region_count() const { return static_cast<int>(start_.size()) - 1; }
   bool has_particles(int region) const { return start_[region + 1] > start_[region]; }
@@ -39,12 +42,24 @@ class RegionSurfaces {
                               x, params_);
   }
 
+  // Algorithm 1 at every point of `points` (x, y[, z] of each, in order) on `region`'s
+  // particles: the same answers as query(), on the GPU with -mls_backend gpu (the
+  // particles and cell lists go to the device at the first batch), else in a CPU loop.
+  std::vector<mls::SurfaceResult> query_batch(int region, const std::vector<double>& points) const;
+
  private:
   Particles sorted_;
   std::vector<size_t> origin_;
   std::vector<size_t> start_;
   std::vector<std::unique_ptr<mls::CellList>> cell_lists_;
   mls::SurfaceParams params_;
+  int dim_ = 2;
+  bool gpu_ = false;
+#ifdef MLSLS_HAVE_CUDA
+  // Device copies for query_batch, made at its first GPU call; slice of each region.
+  mutable std::unique_ptr<mls::GpuSurfaceSet> device_;
+  mutable std::vector<int> device_slice_;
+#endif
 };
 
 }  // namespace mlsls
