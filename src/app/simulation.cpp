@@ -137,11 +137,14 @@ void Simulation::initialize() {
     if (!restart) bubble_csv_->append(step_, time_, gas_body());
   }
   MLSLS_CALL(PetscLogStagePop());
-  PetscPrintf(comm_, "mlsls: %dD grid %d x %d%s%s, h = %g m, %zu regions, output in %s\n",
+  PetscPrintf(comm_,
+              "mlsls: %dD grid %d x %d%s%s, h = %g m, %zu regions, MLS fits on the %s, output "
+              "in %s\n",
               grid_->dim(), static_cast<int>(grid_->cells()[0]),
               static_cast<int>(grid_->cells()[1]), grid_->dim() == 3 ? " x " : "",
               grid_->dim() == 3 ? std::to_string(grid_->cells()[2]).c_str() : "", grid_->h(),
-              regions_.size(), parameters_.output_dir.c_str());
+              regions_.size(), parameters_.tracking.gpu ? "GPU" : "CPU",
+              parameters_.output_dir.c_str());
   if (restart)
     PetscPrintf(comm_, "mlsls: restarted from %s at step %d, t = %g s\n",
                 parameters_.restart_file.c_str(), static_cast<int>(step_), time_);

@@ -9,6 +9,7 @@
 #include "mlsls/app/simulation.hpp"
 #include "mlsls/core/error.hpp"
 #include "mlsls/flow/prescribed_velocity.hpp"
+#include "mlsls/mls/gpu.hpp"
 #include "support/test_support.hpp"
 
 namespace mlsls {
@@ -203,6 +204,35 @@ TEST(Tracking, EnrightDeformationEarlyKeepsVolumeOnAnyRankCount) {
     for (size_t c = 0; c < serial.phi.size(); ++c)
       worst = std::max(worst, std::fabs(serial.phi[c] - parallel.phi[c]));
     EXPECT_LT(worst, 1e-12);
+  }
+}
+
+// -mls_backend gpu runs the fits of particles_to_grid and the settle on the GPU through the
+// same inline functions, compiled without fused multiply-adds: the level sets must be the
+// CPU's to round-off (the rank-count bar), bitwise where IEEE arithmetic agrees. The 3D
+// Enright case above and the default scene's flow (the settle's passes) at 64^2.
+TEST(Tracking, GpuFitsGiveTheCpusLevelSets) {
+  if (!mls::mls_gpu_available()) GTEST_SKIP() << "no CUDA device (or a build without CUDA)";
+  const std::string cases[] = {
+      "-dim 3 -grid_cells 32 -scene primitives -scene_spheres 0.35,0.35,0.35,0.15 "
+      "-scene_sphere_phase liquid -prescribed_velocity enright_deformation -vortex_period 3 "
+      "-end_time 0.2 -max_dt 1 -output_every 0",
+      "-grid_cells 64 -end_time 0.05 -output_every 0"};
+  int n = 0;
+  for (const std::string& options : cases) {
+    const std::string name = "gpu_case" + std::to_string(n++);
+    const TrackingRun cpu =
+        run(options + " -mls_backend cpu -output_dir " + testing::scratch_directory(name + "_cpu"));
+    const TrackingRun gpu =
+        run(options + " -mls_backend gpu -output_dir " + testing::scratch_directory(name + "_gpu"));
+    EXPECT_EQ(cpu.chi, gpu.chi) << options;
+    EXPECT_EQ(cpu.particles, gpu.particles) << options;
+    double worst = 0.0;
+    for (size_t c = 0; c < cpu.phi.size(); ++c)
+      worst = std::max(worst, std::fabs(cpu.phi[c] - gpu.phi[c]));
+    PetscPrintf(PETSC_COMM_WORLD, "GPU against CPU (%s): %lld particles each, largest phi "
+                "difference %.3e\n", options.c_str(), gpu.particles, worst);
+    EXPECT_LT(worst, 1e-12) << options;
   }
 }
 
