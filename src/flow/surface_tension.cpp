@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "mlsls/core/error.hpp"
 #include "mlsls/flow/pressure_projection.hpp"
@@ -27,18 +28,24 @@ SurfaceTensionStats jumps(const Grid& grid, const RegionSurfaces& surfaces,
   const ArrayBox cells = ghosted_box(grid.cell_dm(), Dim);
   const ArrayBox faces = owned_box(grid.face_dm(), Dim);
   const double h = grid.h();
-  // Curvature of region r's surface near x, when its fit has one.
-  auto curvature_of = [&](long region, const std::array<double, 3>& x, double* kappa) {
+  // The interface faces first, each with its point x_theta on both regions' fits; then the
+  // fits of each region's points in one batch (on the GPU with -mls_backend gpu); then the
+  // jumps from the two curvatures.
+  constexpr size_t kNoFit = static_cast<size_t>(-1);
+  struct InterfaceFace {
+    size_t value;     // index of the face's jump in face_jump's array
+    double k;         // k of eq. (2)
+    size_t fit_a, fit_b;  // x_theta's place in region a's and b's batch, or kNoFit
+    long a, b;
+  };
+  std::vector<InterfaceFace> interface_faces;
+  std::vector<std::vector<double>> points(surfaces.region_count());
+  auto add_point = [&](long region, const std::array<double, 3>& x) {
     if (region < 0 || region >= surfaces.region_count() || !surfaces.has_particles(region))
-      return false;
-    mls::Vec<Dim> point;
-    for (int d = 0; d < Dim; ++d) point[d] = x[d];
-    const mls::SurfaceSample<Dim> sample = surfaces.query<Dim>(static_cast<int>(region), point);
-    if (!mls::has_surface_geometry(sample.status)) return false;
-    *kappa = remove_fit_bias
-                 ? without_quadratic_fit_bias(Dim, sample.curvature, surfaces.params().fit_radius)
-                 : sample.curvature;
-    return true;
+      return kNoFit;
+    std::vector<double>& list = points[region];
+    for (int d = 0; d < Dim; ++d) list.push_back(x[d]);
+    return list.size() / Dim - 1;
   };
   PetscScalar* jump = nullptr;
   MLSLS_CALL(VecGetArray(face_jump, &jump));
@@ -47,8 +54,8 @@ SurfaceTensionStats jumps(const Grid& grid, const RegionSurfaces& surfaces,
     for (p[1] = faces.start[1]; p[1] < faces.start[1] + faces.size[1]; ++p[1])
       for (p[0] = faces.start[0]; p[0] < faces.start[0] + faces.size[0]; ++p[0])
         for (int d = 0; d < Dim; ++d) {
-          double& value = jump[Dim * faces.index(p) + d];
-          value = 0.0;
+          const size_t value = Dim * faces.index(p) + d;
+          jump[value] = 0.0;
           bool off_grid = p[d] == 0 || p[d] == grid.cells()[d];  // wall faces carry none
           for (int e = 0; e < Dim; ++e) off_grid |= e != d && p[e] == grid.cells()[e];
           if (off_grid) continue;
@@ -70,27 +77,44 @@ SurfaceTensionStats jumps(const Grid& grid, const RegionSurfaces& surfaces,
                                                    PetscRealPart(local_phi.values()[U]));
           std::array<double, 3> x = grid.cell_centre(lower[0], lower[1], lower[2]);
           x[d] += theta * h;
-          double kappa_a = 0.0, kappa_b = 0.0;
-          const bool has_a = curvature_of(a, x, &kappa_a), has_b = curvature_of(b, x, &kappa_b);
-          double kappa = 0.0;
-          if (has_a && has_b) {
-            kappa = 0.5 * (kappa_a - kappa_b);
-          } else if (has_a || has_b) {
-            kappa = has_a ? kappa_a : -kappa_b;
-            ++stats.one_sided;
-          } else {
-            ++stats.no_curvature;
-            continue;
-          }
-          if (std::fabs(kappa) > max_curvature) {
-            // Tighter than the grid resolves: a fit on a few particles at a junction or a
-            // pinching tip (measured up to kappa h = 107 where two bubbles met), whose jump
-            // would accelerate the gas there to tens of m/s in one step.
-            kappa = std::clamp(kappa, -max_curvature, max_curvature);
-            ++stats.bounded;
-          }
-          value = -k * gamma * kappa;  // p(upper) - p(lower) = p_b - p_a
+          interface_faces.push_back({value, k, add_point(a, x), add_point(b, x), a, b});
         }
+  std::vector<std::vector<mls::SurfaceResult>> fits(points.size());
+  for (size_t r = 0; r < points.size(); ++r)
+    fits[r] = surfaces.query_batch(static_cast<int>(r), points[r]);
+  // Curvature of region r's surface at its point `fit`, when its fit has one.
+  auto curvature_of = [&](long region, size_t fit, double* kappa) {
+    if (fit == kNoFit) return false;
+    const mls::SurfaceResult& sample = fits[region][fit];
+    if (!mls::has_surface_geometry(static_cast<mls::SurfaceStatus>(sample.status))) return false;
+    *kappa = remove_fit_bias
+                 ? without_quadratic_fit_bias(Dim, sample.curvature, surfaces.params().fit_radius)
+                 : sample.curvature;
+    return true;
+  };
+  for (const InterfaceFace& face : interface_faces) {
+    double kappa_a = 0.0, kappa_b = 0.0;
+    const bool has_a = curvature_of(face.a, face.fit_a, &kappa_a);
+    const bool has_b = curvature_of(face.b, face.fit_b, &kappa_b);
+    double kappa = 0.0;
+    if (has_a && has_b) {
+      kappa = 0.5 * (kappa_a - kappa_b);
+    } else if (has_a || has_b) {
+      kappa = has_a ? kappa_a : -kappa_b;
+      ++stats.one_sided;
+    } else {
+      ++stats.no_curvature;
+      continue;
+    }
+    if (std::fabs(kappa) > max_curvature) {
+      // Tighter than the grid resolves: a fit on a few particles at a junction or a
+      // pinching tip (measured up to kappa h = 107 where two bubbles met), whose jump
+      // would accelerate the gas there to tens of m/s in one step.
+      kappa = std::clamp(kappa, -max_curvature, max_curvature);
+      ++stats.bounded;
+    }
+    jump[face.value] = -face.k * gamma * kappa;  // p(upper) - p(lower) = p_b - p_a
+  }
   MLSLS_CALL(VecRestoreArray(face_jump, &jump));
   long long counts[4] = {stats.interface_faces, stats.one_sided, stats.no_curvature, stats.bounded};
   MPI_Allreduce(MPI_IN_PLACE, counts, 4, MPI_LONG_LONG, MPI_SUM, grid.comm());

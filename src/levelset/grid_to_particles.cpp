@@ -6,6 +6,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "mlsls/core/log_stage.hpp"
 #include "mlsls/levelset/region_surfaces.hpp"
 #include "mlsls/levelset/tracking.hpp"
 #include "mlsls/mls/cell_list.hpp"
@@ -197,11 +198,12 @@ bool near_closest(const RegionSurfaces& surfaces, int region, int closest, const
 
 // Reseeding of one (cell, region) from the region's MLS surface: the feet (Algorithm 1) of
 // n_seed random points of the cell, shifted by the correction like the other particles,
-// where they lie near the particles fitted and inside the cell.
-void seed_on_mls_surface(const Grid& grid, const TrackingParameters& t, const SlotView& view,
-                         const RegionSurfaces& surfaces, std::int64_t step, PetscInt i, PetscInt j,
-                         PetscInt k, int slot, int region, Particles& seeded) {
-  const double h = grid.h();
+// where they lie near the particles fitted and inside the cell. The points of every such
+// cell are fitted in one batch per region (RegionSurfaces::query_batch), so this comes in
+// two halves: the points, then what their fits plant.
+void mls_seed_points(const Grid& grid, const TrackingParameters& t, std::int64_t step, PetscInt i,
+                     PetscInt j, PetscInt k, int slot, std::vector<std::int64_t>& ids,
+                     std::vector<double>& points) {
   const std::int64_t total_cells =
       static_cast<std::int64_t>(grid.cells()[0]) * grid.cells()[1] * grid.cells()[2];
   const std::int64_t global_cell =
@@ -209,23 +211,32 @@ void seed_on_mls_surface(const Grid& grid, const TrackingParameters& t, const Sl
   const std::array<double, 3> centre = grid.cell_centre(i, j, k);
   for (int q = 0; q < t.seed_per_cell; ++q) {
     const std::int64_t id = seed_id(step, global_cell, slot, q, total_cells);
-    double x[3], n[3] = {0, 0, 0};
-    random_point_in_cell(id, centre, h, grid.dim(), x);
-    double foot[3] = {x[0], x[1], x[2]};
-    int closest = -1;
-    const bool ok = mls_foot(surfaces, grid.dim(), region, x, foot, n, &closest) &&
-                    near_closest(surfaces, region, closest, foot, n, grid.dim(), h);
-    if (!ok) continue;
-    const double raw_correction = interpolate_correction(view, foot);
-    if (std::fabs(raw_correction) > kDisagreementLimit * h) continue;  // see grid_to_particles
-    const double m = std::clamp(raw_correction, -0.1 * h, 0.1 * h);
-    bool inside = true;
-    for (int d = 0; d < grid.dim(); ++d) {
-      foot[d] += m * n[d];
-      inside = inside && std::fabs(foot[d] - centre[d]) <= 0.5 * h;
-    }
-    if (inside) seeded.push_back(foot, n, region, id);
+    double x[3];
+    random_point_in_cell(id, centre, grid.h(), grid.dim(), x);
+    ids.push_back(id);
+    for (int d = 0; d < grid.dim(); ++d) points.push_back(x[d]);
   }
+}
+
+void seed_from_mls_fit(const Grid& grid, const SlotView& view, const RegionSurfaces& surfaces,
+                       const std::array<double, 3>& centre, int region, std::int64_t id,
+                       const mls::SurfaceResult& fit, Particles& seeded) {
+  const double h = grid.h();
+  // Beyond dim the seed point's coordinate, the cell centre's (random_point_in_cell).
+  double foot[3] = {centre[0], centre[1], centre[2]}, n[3] = {0, 0, 0};
+  for (int d = 0; d < grid.dim(); ++d) foot[d] = fit.foot[d], n[d] = fit.normal[d];
+  const bool ok = mls::has_surface_geometry(static_cast<mls::SurfaceStatus>(fit.status)) &&
+                  near_closest(surfaces, region, fit.closest_particle, foot, n, grid.dim(), h);
+  if (!ok) return;
+  const double raw_correction = interpolate_correction(view, foot);
+  if (std::fabs(raw_correction) > kDisagreementLimit * h) return;  // see grid_to_particles
+  const double m = std::clamp(raw_correction, -0.1 * h, 0.1 * h);
+  bool inside = true;
+  for (int d = 0; d < grid.dim(); ++d) {
+    foot[d] += m * n[d];
+    inside = inside && std::fabs(foot[d] - centre[d]) <= 0.5 * h;
+  }
+  if (inside) seeded.push_back(foot, n, region, id);
 }
 
 // How far the foot of a point lying on a surface of mean curvature kappa (div n, +1/R on a
@@ -361,6 +372,8 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
   // particles get n_seed new ones. New particles are the MLS feet (Algorithm 1) of random
   // points of the cell on the region's own particles, shifted by the correction like the
   // others; only where the region has no particles near does the grid's phi_i place them.
+  static const PetscLogEvent reseed_event = log_event("Reseed");
+  MLSLS_CALL(PetscLogEventBegin(reseed_event, 0, 0, 0, 0));
   exchange.migrate(particles);
   exchange.exchange_halo(particles, tracking_halo_width(grid, t));
   const RegionSurfaces surfaces(grid, t, particles, region_count);
@@ -370,8 +383,17 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
   std::unordered_map<std::int64_t, int> count;
   for (size_t p = 0; p < particles.owned; ++p)
     ++count[owned_cell_of(grid, particles, p) * regions_key + particles.region[p]];
-  std::unordered_map<std::int64_t, char> refill;
-  Particles seeded;
+  // The (cell, region) pairs to refill, in cell order, and the seed points of those the
+  // region's particles reach, per region.
+  struct Refill {
+    PetscInt i, j, k;
+    int slot, region;
+    std::int64_t key;     // local cell * regions_key + region
+    size_t first = 0;     // its first seed point in the region's batch (with particles)
+  };
+  std::vector<Refill> refills;
+  std::vector<std::vector<std::int64_t>> seed_ids(static_cast<size_t>(region_count));
+  std::vector<std::vector<double>> seed_points(static_cast<size_t>(region_count));
   std::int64_t local = 0;
   for (PetscInt k = r.begin[2]; k < r.end[2]; ++k)
     for (PetscInt j = r.begin[1]; j < r.end[1]; ++j)
@@ -388,17 +410,34 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
           const auto it = count.find(local * regions_key + region);
           if (it != count.end() && 2 * it->second >= t.seed_per_cell) continue;
           ++stats.reseeded_cells;
-          // The cell's old particles make way only for new ones: where no seed finds a
-          // surface (at a junction, or the end of a sheet), removing them unravelled the
-          // bubbles' films a cell a step.
-          const size_t seeded_before = seeded.size();
-          if (region >= region_count || !surfaces.has_particles(region))
-            seed_cell(grid, t, view, step, i, j, k, s, region, seeded);
-          else
-            seed_on_mls_surface(grid, t, view, surfaces, step, i, j, k, s, region, seeded);
-          if (seeded.size() > seeded_before) refill[local * regions_key + region] = 1;
+          Refill refill{i, j, k, s, region, local * regions_key + region};
+          if (region < region_count && surfaces.has_particles(region)) {
+            refill.first = seed_ids[region].size();
+            mls_seed_points(grid, t, step, i, j, k, s, seed_ids[region], seed_points[region]);
+          }
+          refills.push_back(refill);
         }
       }
+  std::vector<std::vector<mls::SurfaceResult>> seed_fits(static_cast<size_t>(region_count));
+  for (int region = 0; region < region_count; ++region)
+    seed_fits[region] = surfaces.query_batch(region, seed_points[region]);
+  // What each refill plants, in cell order. The cell's old particles make way only for new
+  // ones: where no seed finds a surface (at a junction, or the end of a sheet), removing them
+  // unravelled the bubbles' films a cell a step.
+  std::unordered_map<std::int64_t, char> refill;
+  Particles seeded;
+  for (const Refill& f : refills) {
+    const size_t seeded_before = seeded.size();
+    if (f.region >= region_count || !surfaces.has_particles(f.region)) {
+      seed_cell(grid, t, view, step, f.i, f.j, f.k, f.slot, f.region, seeded);
+    } else {
+      const std::array<double, 3> centre = grid.cell_centre(f.i, f.j, f.k);
+      for (int q = 0; q < t.seed_per_cell; ++q)
+        seed_from_mls_fit(grid, view, surfaces, centre, f.region, seed_ids[f.region][f.first + q],
+                          seed_fits[f.region][f.first + q], seeded);
+    }
+    if (seeded.size() > seeded_before) refill[f.key] = 1;
+  }
   if (!refill.empty()) {
     std::vector<char> keep_old(particles.owned, 1);
     for (size_t p = 0; p < particles.owned; ++p)
@@ -408,12 +447,16 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
   }
   for (size_t p = 0; p < seeded.size(); ++p) particles.append(seeded, p);
   particles.owned = particles.size();
+  MLSLS_CALL(PetscLogEventEnd(reseed_event, 0, 0, 0, 0));
 
   // 3. Removal, with halo copies so that decisions near rank borders see both sides.
+  static const PetscLogEvent remove_event = log_event("RemoveCrowded");
+  MLSLS_CALL(PetscLogEventBegin(remove_event, 0, 0, 0, 0));
   exchange.migrate(particles);
   exchange.exchange_halo(particles, std::max(t.remove_radius, 1.0) * h + h);
   stats.removed = grid.dim() == 2 ? remove_crowded<2>(grid, t, particles, region_count)
                                   : remove_crowded<3>(grid, t, particles, region_count);
+  MLSLS_CALL(PetscLogEventEnd(remove_event, 0, 0, 0, 0));
   stats.particles = static_cast<long long>(particles.owned);
   long long counts[7] = {stats.particles, stats.reseeded_cells, stats.removed, stats.lost,
                          stats.disagreeing, stats.subcell, stats.inverted};
@@ -434,7 +477,9 @@ SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters&
                                      const FitOffsetRemoval* offset_removal) {
   const double h = grid.h();
   SettleStats stats;
+  static const PetscLogEvent pass_event = log_event("SettlePass");
   while (stats.passes < max_passes) {
+    MLSLS_CALL(PetscLogEventBegin(pass_event, 0, 0, 0, 0));
     exchange.exchange_halo(particles, tracking_halo_width(grid, t));
     const RegionSurfaces surfaces(grid, t, particles, region_count);
     const Particles& sorted = surfaces.sorted();
@@ -503,6 +548,7 @@ SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters&
     }
     exchange.migrate(particles);
     ++stats.passes;
+    MLSLS_CALL(PetscLogEventEnd(pass_event, 0, 0, 0, 0));
     // The RMS the tolerance reads is the roughness a pass takes off: each region's mean normal
     // move, a uniform growth or shrink of the whole region, comes off it. That part is what
     // the offset misses on a tight surface: with 8 seeds a cell, c kappa^3 r^4 overstates the

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "mlsls/core/log_stage.hpp"
 #include "mlsls/levelset/tracking.hpp"
 
 namespace mlsls {
@@ -88,23 +89,30 @@ std::vector<mls::SurfaceResult> RegionSurfaces::query_batch(int region,
   mls::QueryPoints queries;
   queries.count = static_cast<int>(count);
   for (int d = 0; d < dim_; ++d) queries.coordinate[d] = coordinates.data() + d * count;
+  static const PetscLogEvent event = log_event("MLSFitBatch");
+  MLSLS_CALL(PetscLogEventBegin(event, 0, 0, 0, 0));
 #ifdef MLSLS_HAVE_CUDA
   if (gpu_) {
     if (!device_) {  // every region's particles and cell list, once
+      static const PetscLogEvent upload_event = log_event("MLSGpuUpload");
+      MLSLS_CALL(PetscLogEventBegin(upload_event, 0, 0, 0, 0));
       device_ = std::make_unique<mls::GpuSurfaceSet>(dim_, sorted_.view(0, sorted_.size()));
       device_slice_.assign(static_cast<size_t>(region_count()), -1);
       for (int r = 0; r < region_count(); ++r)
         if (has_particles(r))
           device_slice_[r] = device_->add_slice(cell_lists_[r]->view(), static_cast<int>(begin(r)),
                                                 static_cast<int>(end(r) - begin(r)));
+      MLSLS_CALL(PetscLogEventEnd(upload_event, 0, 0, 0, 0));
     }
     device_->query(device_slice_[region], queries, params_, results.data());
+    MLSLS_CALL(PetscLogEventEnd(event, 0, 0, 0, 0));
     return results;
   }
 #endif
   mls::fit_and_project_batch(dim_, cell_lists_[region]->view(),
                              sorted_.view(begin(region), end(region)), queries, params_,
                              results.data());
+  MLSLS_CALL(PetscLogEventEnd(event, 0, 0, 0, 0));
   return results;
 }
 

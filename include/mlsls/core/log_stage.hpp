@@ -15,4 +15,15 @@ inline PetscLogStage log_stage(const char* name) {
   return stage;
 }
 
+// A PETSc log event by name (registered once per process), for work inside a stage that
+// -log_view should show by itself: the MLS fit batches, on the CPU or the GPU.
+inline PetscLogEvent log_event(const char* name) {
+  static PetscClassId classid = 0;
+  if (classid == 0) MLSLS_CALL(PetscClassIdRegister("mlsls", &classid));
+  PetscLogEvent event = -1;
+  MLSLS_CALL(PetscLogEventGetId(name, &event));
+  if (event < 0) MLSLS_CALL(PetscLogEventRegister(name, classid, &event));
+  return event;
+}
+
 }  // namespace mlsls
