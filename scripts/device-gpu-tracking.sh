@@ -2,24 +2,29 @@
 # On the GPU machine (../shared/device/README.md): the tracking's MLS fits on the GPU
 # (-mls_backend gpu) against the CPU. The GPU tests (test_mls Gpu.*, test_tracking
 # Tracking.GpuFitsGiveTheCpusLevelSets), then the 3D four bubbles (inputs/four_bubbles_3d.opts)
-# for a few steps at 64^3 and 128^3, CPU and GPU, on 1 and 16 ranks (the 16 share the one
-# card), with -log_view's stage times. Everything under $OUT; summary.txt lists each run's
+# for a few steps at 64^3 and 128^3, CPU and GPU, on 1, 4 and 16 ranks (the ranks share the
+# one card), and the 2D default scene for 200 steps on 1 rank, with -log_view's stage and
+# event times. Everything comes back as $OUT/gpu-tracking.tar.gz. Everything under $OUT; summary.txt lists each run's
 # time per stage. Packed beforehand with
 #   ../shared/device/pack-runtime.sh .device build/bin/mlsls build/bin/test_mls \
 #     build/bin/test_tracking -- inputs
 #   bash scripts/device-gpu-tracking.sh [SECONDS_PER_RUN]
 source "$(dirname "$0")/device-common.sh"
 limit=${1:-150}
+final=$out  # everything comes back as one $OUT/gpu-tracking.tar.gz
+out=/tmp/gpu-tracking
+mkdir -p $out
+cp "$final/cpu.txt" $out/
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$out/card.txt"
 test_mls --gtest_filter='Gpu.*' > "$out/test_mls_gpu.txt" 2>&1; echo "test_mls Gpu.* rc $?" | tee -a "$out/summary.txt"
 test_tracking --gtest_filter='*Gpu*' > "$out/test_tracking_gpu.txt" 2>&1
 echo "test_tracking Gpu rc $?" | tee -a "$out/summary.txt"
 grep -E "GPU against CPU|OK|FAILED|SKIPPED" "$out/test_tracking_gpu.txt" | tee -a "$out/summary.txt"
 inputs=/tmp/runtime/extras/inputs
-bench() {  # name ranks cells steps backend
-  local name=$1 ranks=$2 cells=$3 steps=$4 backend=$5 start
+bench() {  # name ranks cells steps backend [input]
+  local name=$1 ranks=$2 cells=$3 steps=$4 backend=$5 input=${6:-four_bubbles_3d.opts} start
   start=$(date +%s)
-  timeout "$limit" mpirun --oversubscribe -n "$ranks" mlsls -options_file $inputs/four_bubbles_3d.opts \
+  timeout "$limit" mpirun --oversubscribe -n "$ranks" mlsls -options_file "$inputs/$input" \
     -grid_cells "$cells" -max_steps "$steps" -output_every 0 -output_dir "/tmp/$name" \
     -mls_backend "$backend" -log_view > "$out/$name.txt" 2>&1
   local status=$?
@@ -28,8 +33,12 @@ bench() {  # name ranks cells steps backend
     grep -E "^step" "$out/$name.txt" | tail -2 | cut -c1-160
     grep -E "^ *[0-9]+: *(setup|particles_to_grid|grid_to_particles|advect_velocity|projection|advect_particles):" \
       "$out/$name.txt" | awk '{print "   ", $2, $3}'
+    grep -E "^(MLSFitBatch|MLSGpuUpload|SettlePass|Reseed|RemoveCrowded) " "$out/$name.txt" |
+      awk '{print "     event", $1, $4}'
   } | tee -a "$out/summary.txt"
 }
+bench default2d_np1_cpu 1 128 200 cpu four_bubbles_2d.opts
+bench default2d_np1_gpu 1 128 200 gpu four_bubbles_2d.opts
 bench fb64_np1_cpu 1 64 4 cpu
 bench fb64_np1_gpu 1 64 4 gpu
 bench fb64_np16_cpu 16 64 4 cpu
@@ -37,3 +46,4 @@ bench fb64_np16_gpu 16 64 4 gpu
 bench fb128_np16_cpu 16 128 3 cpu
 bench fb128_np16_gpu 16 128 3 gpu
 bench fb128_np4_gpu 4 128 3 gpu
+tar czf "$final/gpu-tracking.tar.gz" -C /tmp gpu-tracking
