@@ -106,7 +106,7 @@ template <int Dim>
 void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionSurfaces& surfaces,
                     const RegionTable& regions, int region, const Neighbourhood& previous,
                     double step_travel, PetscScalar* slots, std::vector<int>& near_regions,
-                    Particles& particles, TrackingStats& stats) {
+                    std::vector<char>& in_band, Particles& particles, TrackingStats& stats) {
   const Particles& sorted = surfaces.sorted();
   const size_t begin = surfaces.begin(region), end = surfaces.end(region);
   const double h = grid.h();
@@ -144,6 +144,7 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
   }
   // Band cells: those within r_N of a cell holding one of the region's particles.
   const CellRange& owned = grid.owned();
+  const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];
   const int reach = static_cast<int>(std::ceil(t.band));
   std::vector<std::int64_t> band;
   auto key = [&](PetscInt i, PetscInt j, PetscInt k) {
@@ -173,12 +174,21 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
           if (i < owned.begin[0] || i >= owned.end[0] || j < owned.begin[1] || j >= owned.end[1] ||
               k < owned.begin[2] || k >= owned.end[2])
             continue;
+          // Each cell once: the (2 r_N + 1)^dim neighbourhoods overlap about 100-fold in 3D.
+          char& mark = in_band[((k - owned.begin[2]) * ny + (j - owned.begin[1])) * nx +
+                               (i - owned.begin[0])];
+          if (mark) continue;
+          mark = 1;
           band.push_back(key(i, j, k));
         }
   }
   std::sort(band.begin(), band.end());
-  band.erase(std::unique(band.begin(), band.end()), band.end());
-  const PetscInt nx = owned.end[0] - owned.begin[0], ny = owned.end[1] - owned.begin[1];
+  for (std::int64_t cell_key : band) {  // clear the marks for the next region
+    const PetscInt i = cell_key % grid.cells()[0];
+    const PetscInt j = (cell_key / grid.cells()[0]) % grid.cells()[1];
+    const PetscInt k = cell_key / (static_cast<std::int64_t>(grid.cells()[0]) * grid.cells()[1]);
+    in_band[((k - owned.begin[2]) * ny + (j - owned.begin[1])) * nx + (i - owned.begin[0])] = 0;
+  }
   const int slot_count = slots_for_dimension(Dim);
   points.clear();
   for (std::int64_t cell_key : band) {
@@ -359,6 +369,7 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
   const PetscInt cells = grid.owned().count();
   for (PetscInt c = 0; c < cells; ++c) clear_slots(&slots[c * kSlotDofs]);
   std::vector<int> near_regions(static_cast<size_t>(cells) * kMaxSlots, -1);
+  std::vector<char> in_band(static_cast<size_t>(cells), 0);  // scratch of region_to_grid
   // The indicator before this step, with ghosts: interfaces move less than a cell per step
   // (CFL), so a cell may only join a region that one of its neighbours belonged to. This
   // keeps a wrong fit at an under-resolved tip from planting an island of that region, and
@@ -368,10 +379,10 @@ TrackingStats particles_to_grid(const Grid& grid, const TrackingParameters& t, P
     if (!surfaces.has_particles(region)) continue;
     if (grid.dim() == 2)
       region_to_grid<2>(grid, t, surfaces, regions, region, previous, step_travel, slots,
-                        near_regions, particles, stats);
+                        near_regions, in_band, particles, stats);
     else
       region_to_grid<3>(grid, t, surfaces, regions, region, previous, step_travel, slots,
-                        near_regions, particles, stats);
+                        near_regions, in_band, particles, stats);
   }
 
   // Correction, phi_G and chi_G per cell.
