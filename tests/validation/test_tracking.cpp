@@ -9,6 +9,7 @@
 #include "mlsls/app/simulation.hpp"
 #include "mlsls/core/error.hpp"
 #include "mlsls/flow/prescribed_velocity.hpp"
+#include "mlsls/levelset/region_surfaces.hpp"
 #include "mlsls/mls/gpu.hpp"
 #include "support/test_support.hpp"
 
@@ -205,6 +206,56 @@ TEST(Tracking, EnrightDeformationEarlyKeepsVolumeOnAnyRankCount) {
       worst = std::max(worst, std::fabs(serial.phi[c] - parallel.phi[c]));
     EXPECT_LT(worst, 1e-12);
   }
+}
+
+// RegionSurfaces::query_batch, the form in which particles_to_grid, the settle, reseeding and
+// the surface-tension jumps ask for their fits (on the CPU here, the GPU with -mls_backend
+// gpu), answers what query() answers point by point: the 2D default scene's particles,
+// every region, at cell centres and off-grid points around the bubbles, and an empty batch.
+TEST(Tracking, BatchFitsAnswerAsSingleFits) {
+  const Parameters p = testing::parameters_from(
+      "-grid_cells 64 -mls_backend cpu -output_every 0 -output_dir " +
+      testing::scratch_directory("batch_fits"));
+  Simulation simulation(PETSC_COMM_WORLD, p);
+  simulation.initialize();
+  const Grid& grid = simulation.grid();
+  const int region_count = static_cast<int>(simulation.regions().size());
+  const RegionSurfaces surfaces(grid, p.tracking, simulation.particles(), region_count);
+  long long compared = 0, with_geometry = 0;
+  for (int region = 0; region < region_count; ++region) {
+    EXPECT_TRUE(surfaces.query_batch(region, {}).empty());
+    std::vector<double> points;
+    const CellRange& owned = grid.owned();
+    for (PetscInt j = owned.begin[1]; j < owned.end[1]; ++j)
+      for (PetscInt i = owned.begin[0]; i < owned.end[0]; ++i) {
+        const std::array<double, 3> c = grid.cell_centre(i, j, 0);
+        points.push_back(c[0] + 0.37 * grid.h() * ((i + j) % 2));  // half off the centres
+        points.push_back(c[1]);
+      }
+    const std::vector<mls::SurfaceResult> batch = surfaces.query_batch(region, points);
+    ASSERT_EQ(batch.size(), points.size() / 2);
+    if (!surfaces.has_particles(region)) continue;
+    for (size_t q = 0; q < batch.size(); ++q) {
+      const mls::SurfaceSample<2> single =
+          surfaces.query<2>(region, {{points[2 * q], points[2 * q + 1]}});
+      ASSERT_EQ(batch[q].status, static_cast<int>(single.status)) << q;
+      if (single.status == mls::SurfaceStatus::no_particle_in_range) continue;
+      ++compared;
+      with_geometry += mls::has_surface_geometry(single.status);
+      EXPECT_EQ(batch[q].closest_particle, single.closest_particle);
+      EXPECT_EQ(batch[q].signed_distance, single.signed_distance);
+      EXPECT_EQ(batch[q].curvature, single.curvature);
+      for (int d = 0; d < 2; ++d) {
+        EXPECT_EQ(batch[q].foot[d], single.foot[d]);
+        EXPECT_EQ(batch[q].normal[d], single.normal[d]);
+      }
+    }
+  }
+  long long totals[2] = {compared, with_geometry};
+  MPI_Allreduce(MPI_IN_PLACE, totals, 2, MPI_LONG_LONG, MPI_SUM, PETSC_COMM_WORLD);
+  PetscPrintf(PETSC_COMM_WORLD, "batch against single fits: %lld points compared, %lld fitted\n",
+              totals[0], totals[1]);
+  EXPECT_GT(totals[1], 1000);  // the band around four bubbles at 64^2, both sides
 }
 
 // -mls_backend gpu runs the fits of particles_to_grid and the settle on the GPU through the
