@@ -387,7 +387,6 @@ void build_scene(const Scene& scene, const Parameters& p, const Grid& grid, Regi
         }
       }
   MLSLS_CALL(VecRestoreArray(face_velocity, &u));
-
 }
 
 }  // namespace mlsls
