@@ -2,7 +2,7 @@
 # On the GPU machine (../shared/device/README.md): the tracking's MLS fits on the GPU
 # (-mls_backend gpu) against the CPU. The GPU tests (test_mls Gpu.*, test_tracking
 # Tracking.GpuFitsGiveTheCpusLevelSets), then the 3D four bubbles (inputs/four_bubbles_3d.opts)
-# for a few steps at 64^3 and 128^3, CPU and GPU, on 1, 4 and 16 ranks (the ranks share the
+# for a few steps at 64^3 and 128^3, CPU and GPU, on 1 and 16 ranks (4 with ALL=1; they share the
 # one card), and the 2D default scene for 200 steps on 1 rank, with -log_view's stage and
 # event times. Everything comes back as $OUT/gpu-tracking.tar.gz. Everything under $OUT; summary.txt lists each run's
 # time per stage. Packed beforehand with
@@ -45,5 +45,5 @@ bench fb64_np16_cpu 16 64 4 cpu
 bench fb64_np16_gpu 16 64 4 gpu
 bench fb128_np16_cpu 16 128 3 cpu
 bench fb128_np16_gpu 16 128 3 gpu
-bench fb128_np4_gpu 4 128 3 gpu
+[ "${ALL:-0}" = 1 ] && bench fb128_np4_gpu 4 128 3 gpu
 tar czf "$final/gpu-tracking.tar.gz" -C /tmp gpu-tracking
