@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # On the GPU machine (../shared/device/README.md): the tracking's MLS fits on the GPU
 # (-mls_backend gpu) against the CPU. The GPU tests (test_mls Gpu.*, test_tracking
-# Tracking.GpuFitsGiveTheCpusLevelSets), then the 3D four bubbles (inputs/four_bubbles_3d.opts)
-# for a few steps at 64^3 and 128^3, CPU and GPU, on 1 and 16 ranks (4 with ALL=1; they share the
-# one card), and the 2D default scene for 200 steps on 1 rank, with -log_view's stage and
-# event times. Everything comes back as $OUT/gpu-tracking.tar.gz. Everything under $OUT; summary.txt lists each run's
-# time per stage. Packed beforehand with
+# Tracking.GpuFitsGiveTheCpusLevelSets), then the 3D four bubbles
+# (inputs/four_bubbles_3d.opts) for a few steps at 64^3 and 128^3, CPU and GPU, on 1 and 16
+# ranks (also 4 with ALL=1; the ranks share the one card), and the 2D default scene for 200
+# steps on 1 rank, with -log_view's stage and event times. Everything comes back as
+# $OUT/gpu-tracking.tar.gz; summary.txt lists each run's time per stage. Packed beforehand with
 #   ../shared/device/pack-runtime.sh .device build/bin/mlsls build/bin/test_mls \
 #     build/bin/test_tracking -- inputs
 #   bash scripts/device-gpu-tracking.sh [SECONDS_PER_RUN]
