@@ -209,15 +209,15 @@ void GpuSurfaceSet::query(int slice, const QueryPoints& queries, const SurfacePa
   const int threads = 128;
   const int blocks = (queries.count + threads - 1) / threads;
   if (dim == 2)
-    surface_query_kernel<2><<<blocks, threads>>>(s.cells, s.particles, device_queries, params,
-                                                 impl_->results->get());
+    surface_query_kernel<2>
+        <<<blocks, threads>>>(s.cells, s.particles, device_queries, params, impl_->results->get());
   else
-    surface_query_kernel<3><<<blocks, threads>>>(s.cells, s.particles, device_queries, params,
-                                                 impl_->results->get());
+    surface_query_kernel<3>
+        <<<blocks, threads>>>(s.cells, s.particles, device_queries, params, impl_->results->get());
   check(cudaGetLastError(), "kernel launch");
-  check(cudaMemcpy(results, impl_->results->get(), m * sizeof(SurfaceResult),
-                   cudaMemcpyDeviceToHost),
-        "copy results");
+  check(
+      cudaMemcpy(results, impl_->results->get(), m * sizeof(SurfaceResult), cudaMemcpyDeviceToHost),
+      "copy results");
 }
 
 }  // namespace mlsls::mls

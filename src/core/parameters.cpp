@@ -492,7 +492,7 @@ bool read_parameters(MPI_Comm comm, Parameters& p) {
 #ifdef MLSLS_HAVE_CUDA
           "-mls_backend gpu: no CUDA device is visible to this rank");
 #else
-          "-mls_backend gpu: this build has no CUDA (configure with -DMLSLS_CUDA=ON where nvcc is)");
+          "-mls_backend gpu: this build has no CUDA (configure with -DMLSLS_CUDA=ON)");
 #endif
   p.tracking.gpu = p.tracking.backend == Backend::gpu ||
                    (p.tracking.backend == Backend::automatic && mls::mls_gpu_available());

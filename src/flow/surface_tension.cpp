@@ -33,8 +33,8 @@ SurfaceTensionStats jumps(const Grid& grid, const RegionSurfaces& surfaces,
   // jumps from the two curvatures.
   constexpr size_t kNoFit = static_cast<size_t>(-1);
   struct InterfaceFace {
-    size_t value;     // index of the face's jump in face_jump's array
-    double k;         // k of eq. (2)
+    size_t value;         // index of the face's jump in face_jump's array
+    double k;             // k of eq. (2)
     size_t fit_a, fit_b;  // x_theta's place in region a's and b's batch, or kNoFit
     long a, b;
   };

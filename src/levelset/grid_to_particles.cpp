@@ -388,8 +388,8 @@ TrackingStats grid_to_particles(const Grid& grid, const TrackingParameters& t, c
   struct Refill {
     PetscInt i, j, k;
     int slot, region;
-    std::int64_t key;     // local cell * regions_key + region
-    size_t first = 0;     // its first seed point in the region's batch (with particles)
+    std::int64_t key;  // local cell * regions_key + region
+    size_t first = 0;  // its first seed point in the region's batch (with particles)
   };
   std::vector<Refill> refills;
   std::vector<std::vector<std::int64_t>> seed_ids(static_cast<size_t>(region_count));

@@ -192,9 +192,9 @@ void region_to_grid(const Grid& grid, const TrackingParameters& t, const RegionS
   const int slot_count = slots_for_dimension(Dim);
   points.clear();
   for (std::int64_t cell_key : band) {
-    const std::array<double, 3> centre = grid.cell_centre(
-        cell_key % grid.cells()[0], (cell_key / grid.cells()[0]) % grid.cells()[1],
-        cell_key / (static_cast<std::int64_t>(grid.cells()[0]) * grid.cells()[1]));
+    const std::array<double, 3> centre =
+        grid.cell_centre(cell_key % grid.cells()[0], (cell_key / grid.cells()[0]) % grid.cells()[1],
+                         cell_key / (static_cast<std::int64_t>(grid.cells()[0]) * grid.cells()[1]));
     for (int d = 0; d < Dim; ++d) points.push_back(centre[d]);
   }
   const std::vector<mls::SurfaceResult> cell_fits = surfaces.query_batch(region, points);

@@ -69,8 +69,8 @@ RegionSurfaces::RegionSurfaces(const Grid& grid, const TrackingParameters& t,
 
 RegionSurfaces::~RegionSurfaces() = default;
 
-std::vector<mls::SurfaceResult> RegionSurfaces::query_batch(int region,
-                                                            const std::vector<double>& points) const {
+std::vector<mls::SurfaceResult> RegionSurfaces::query_batch(
+    int region, const std::vector<double>& points) const {
   const size_t count = points.size() / static_cast<size_t>(dim_);
   std::vector<mls::SurfaceResult> results(count);
   if (count == 0) return results;

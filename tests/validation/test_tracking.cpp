@@ -213,9 +213,9 @@ TEST(Tracking, EnrightDeformationEarlyKeepsVolumeOnAnyRankCount) {
 // gpu), answers what query() answers point by point: the 2D default scene's particles,
 // every region, at cell centres and off-grid points around the bubbles, and an empty batch.
 TEST(Tracking, BatchFitsAnswerAsSingleFits) {
-  const Parameters p = testing::parameters_from(
-      "-grid_cells 64 -mls_backend cpu -output_every 0 -output_dir " +
-      testing::scratch_directory("batch_fits"));
+  const Parameters p =
+      testing::parameters_from("-grid_cells 64 -mls_backend cpu -output_every 0 -output_dir " +
+                               testing::scratch_directory("batch_fits"));
   Simulation simulation(PETSC_COMM_WORLD, p);
   simulation.initialize();
   const Grid& grid = simulation.grid();
@@ -281,8 +281,10 @@ TEST(Tracking, GpuFitsGiveTheCpusLevelSets) {
     double worst = 0.0;
     for (size_t c = 0; c < cpu.phi.size(); ++c)
       worst = std::max(worst, std::fabs(cpu.phi[c] - gpu.phi[c]));
-    PetscPrintf(PETSC_COMM_WORLD, "GPU against CPU (%s): %lld particles each, largest phi "
-                "difference %.3e\n", options.c_str(), gpu.particles, worst);
+    PetscPrintf(PETSC_COMM_WORLD,
+                "GPU against CPU (%s): %lld particles each, largest phi "
+                "difference %.3e\n",
+                options.c_str(), gpu.particles, worst);
     EXPECT_LT(worst, 1e-12) << options;
   }
 }
