@@ -166,20 +166,6 @@ StencilVerdict stencil_verdict(const SlotView& view, int region, const double x[
   return verdict;
 }
 
-// Algorithm 1 at x on `region`'s particles in either dimension: the foot x_proj, its normal
-// and the closest particle; false when no fit passes there.
-bool mls_foot(const RegionSurfaces& surfaces, int dim, int region, const double x[3],
-              double foot[3], double normal[3], int* closest, double* curvature = nullptr) {
-  auto copy = [&](const auto& sample) {
-    if (closest) *closest = sample.closest_particle;
-    if (curvature) *curvature = sample.curvature;
-    for (int d = 0; d < dim; ++d) foot[d] = sample.foot[d], normal[d] = sample.normal[d];
-    return mls::has_surface_geometry(sample.status);
-  };
-  if (dim == 2) return copy(surfaces.query<2>(region, {{x[0], x[1]}}));
-  return copy(surfaces.query<3>(region, {{x[0], x[1], x[2]}}));
-}
-
 // A new particle must lie near the particles it was fitted to, with a normal close to
 // theirs: a quadratic extrapolated a few cells off, or turned over at an under-resolved tip,
 // would plant particles where the region is not.
@@ -271,25 +257,43 @@ double quadratic_fit_offset(int dim, double kappa, double kappa_ss, double radiu
   return c * (kappa * kappa * kappa + variation) * r2 * r2;
 }
 
-// kappa_ss at a 2D foot of curvature kappa: the three-point second difference of the fitted
-// curvature over the feet of foot +- h t (t the tangent; their distances from the foot, a
-// little under h on a curve), 0 where either fit fails or turns (normals more than 25
+// A 2D foot of curvature kappa whose kappa_ss is wanted: the three-point second difference of
+// the fitted curvature over the feet of foot +- h t (t the tangent; their distances from the
+// foot, a little under h on a curve), 0 where either fit fails or turns (normals more than 25
 // degrees apart: a tip or the end of a sheet, where the series says nothing).
-double curvature_along_arc_2d(const RegionSurfaces& surfaces, int region, const double foot[3],
-                              const double normal[3], double kappa, double h) {
-  double slope_sum = 0.0, span = 0.0;  // sum of (kappa_side - kappa) / d_side, d_- + d_+
-  for (const double side : {-1.0, 1.0}) {
-    const double x[3] = {foot[0] - side * h * normal[1], foot[1] + side * h * normal[0], 0.0};
-    double side_foot[3] = {0, 0, 0}, side_normal[3] = {0, 0, 0}, side_kappa = 0.0;
-    if (!mls_foot(surfaces, 2, region, x, side_foot, side_normal, nullptr, &side_kappa))
-      return 0.0;
-    if (side_normal[0] * normal[0] + side_normal[1] * normal[1] < 0.9) return 0.0;
-    const double distance = std::hypot(side_foot[0] - foot[0], side_foot[1] - foot[1]);
-    if (distance < 0.5 * h) return 0.0;
-    slope_sum += (side_kappa - kappa) / distance;
-    span += distance;
+struct ArcFoot {
+  double foot[2], normal[2], kappa;
+};
+
+// kappa_ss at every foot of `feet` on `region`'s surface, the side fits in one batch.
+std::vector<double> curvatures_along_arc_2d(const RegionSurfaces& surfaces, int region,
+                                            const std::vector<ArcFoot>& feet, double h) {
+  std::vector<double> points;  // foot - h t, foot + h t of each foot
+  points.reserve(4 * feet.size());
+  for (const ArcFoot& f : feet)
+    for (const double side : {-1.0, 1.0}) {
+      points.push_back(f.foot[0] - side * h * f.normal[1]);
+      points.push_back(f.foot[1] + side * h * f.normal[0]);
+    }
+  const std::vector<mls::SurfaceResult> sides = surfaces.query_batch(region, points);
+  std::vector<double> kappa_ss(feet.size(), 0.0);
+  for (size_t a = 0; a < feet.size(); ++a) {
+    const ArcFoot& f = feet[a];
+    double slope_sum = 0.0, span = 0.0;  // sum of (kappa_side - kappa) / d_side, d_- + d_+
+    bool usable = true;
+    for (int side = 0; side < 2 && usable; ++side) {
+      const mls::SurfaceResult& fit = sides[2 * a + side];
+      const double distance = std::hypot(fit.foot[0] - f.foot[0], fit.foot[1] - f.foot[1]);
+      usable = mls::has_surface_geometry(static_cast<mls::SurfaceStatus>(fit.status)) &&
+               fit.normal[0] * f.normal[0] + fit.normal[1] * f.normal[1] >= 0.9 &&
+               distance >= 0.5 * h;
+      if (!usable) break;
+      slope_sum += (fit.curvature - f.kappa) / distance;
+      span += distance;
+    }
+    if (usable) kappa_ss[a] = 2.0 * slope_sum / span;
   }
-  return 2.0 * slope_sum / span;
+  return kappa_ss;
 }
 
 // Whether the cell holding x sees exactly two regions' level sets within `reach`, one liquid
@@ -499,27 +503,41 @@ SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters&
         for (int d = 0; d < grid.dim(); ++d) points.push_back(sorted.position[d][k]);
       }
       const std::vector<mls::SurfaceResult> fits = surfaces.query_batch(region, points);
+      // Which fits go on, and on a liquid-gas sheet (the fit's offset comes off there);
+      // after the first pass only those sheets go on: elsewhere each pass would add the
+      // fit's offset again (tracking.hpp).
+      std::vector<char> goes_on(fitted.size(), 0), on_sheet(fitted.size(), 0);
+      std::vector<size_t> arc_of;  // fits whose kappa_ss is wanted (2D), in order
+      std::vector<ArcFoot> arc_feet;
       for (size_t f = 0; f < fitted.size(); ++f) {
+        on_sheet[f] = offset_removal && offset_removal_applies(*offset_removal, fits[f].foot,
+                                                               (t.mls_radius + 1.0) * h);
+        goes_on[f] = !(offset_removal && stats.passes > 0 && !on_sheet[f]);
+        const bool ok = mls::has_surface_geometry(static_cast<mls::SurfaceStatus>(fits[f].status));
+        if (goes_on[f] && ok && on_sheet[f] && grid.dim() == 2) {
+          arc_of.push_back(f);
+          arc_feet.push_back({{fits[f].foot[0], fits[f].foot[1]},
+                              {fits[f].normal[0], fits[f].normal[1]},
+                              fits[f].curvature});
+        }
+      }
+      const std::vector<double> arc_kappa_ss =
+          curvatures_along_arc_2d(surfaces, region, arc_feet, h);
+      std::vector<double> kappa_ss(fitted.size(), 0.0);
+      for (size_t a = 0; a < arc_of.size(); ++a) kappa_ss[arc_of[a]] = arc_kappa_ss[a];
+      for (size_t f = 0; f < fitted.size(); ++f) {
+        if (!goes_on[f]) continue;
         const size_t k = fitted[f];
         const size_t p = surfaces.origin(k);
         double foot[3] = {0, 0, 0}, normal[3] = {0, 0, 0};
         for (int d = 0; d < grid.dim(); ++d)
           foot[d] = fits[f].foot[d], normal[d] = fits[f].normal[d];
-        const double kappa = fits[f].curvature;
         const bool ok = mls::has_surface_geometry(static_cast<mls::SurfaceStatus>(fits[f].status));
         // Back onto the surface the fit stands for, not the fit's own offset from it.
-        const bool on_sheet =
-            offset_removal &&
-            offset_removal_applies(*offset_removal, foot, (t.mls_radius + 1.0) * h);
-        // After the first pass only liquid-gas sheets go on: elsewhere each pass would add
-        // the fit's offset again (tracking.hpp).
-        if (offset_removal && stats.passes > 0 && !on_sheet) continue;
-        const double kappa_ss =
-            ok && on_sheet && grid.dim() == 2
-                ? curvature_along_arc_2d(surfaces, region, foot, normal, kappa, h)
-                : 0.0;
         const double offset =
-            on_sheet ? quadratic_fit_offset(grid.dim(), kappa, kappa_ss, t.mls_radius * h) : 0.0;
+            on_sheet[f]
+                ? quadratic_fit_offset(grid.dim(), fits[f].curvature, kappa_ss[f], t.mls_radius * h)
+                : 0.0;
         for (int d = 0; d < grid.dim(); ++d) foot[d] -= offset * normal[d];
         double d2 = 0.0, across = 0.0;
         for (int d = 0; d < grid.dim(); ++d) {
@@ -529,7 +547,7 @@ SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters&
         }
         if (!ok || d2 > 0.0625 * h * h) continue;  // more than h/4: keep the seeded point
         moved[p] = 1;
-        if (!offset_removal || on_sheet) {
+        if (!offset_removal || on_sheet[f]) {
           sums[2 * region] += across;
           sums[2 * region + 1] += 1.0;
           sums.back() += d2;
