@@ -42,6 +42,7 @@ mlsls_add_mpi_test(test_pressure_projection SOURCES flow/test_pressure_projectio
 # The singular closed box runs inputs/life_cycle_of_a_bubble_2d.opts from the source tree.
 target_compile_definitions(test_pressure_projection PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 mlsls_add_mpi_test(test_surface_tension SOURCES flow/test_surface_tension.cpp)
+target_compile_definitions(test_surface_tension PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 mlsls_add_mpi_test(test_advect_velocity SOURCES flow/test_advect_velocity.cpp)
 mlsls_add_mpi_test(test_viscous_diffusion SOURCES flow/test_viscous_diffusion.cpp)
 mlsls_add_mpi_test(test_tracking SOURCES validation/test_tracking.cpp)

@@ -321,9 +321,10 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
     p.velocity_extension_whole = whole == PETSC_TRUE;
     PetscBool unbiased = p.curvature_remove_fit_bias ? PETSC_TRUE : PETSC_FALSE;
     PetscCall(PetscOptionsBool("-curvature_remove_fit_bias",
-                               "Remove the quadratic MLS fit's own curvature bias, "
-                               "kappa_fit = kappa (1 + b (kappa r / (dim - 1))^2), from the "
-                               "surface-tension curvature (0: the fit as read)",
+                               "Remove the quadratic MLS fit's own curvature bias from the "
+                               "surface-tension curvature: kappa_fit = kappa + b r^2 (kappa^3 + "
+                               "kappa_ss / 3) on 2D liquid-gas faces, kappa (1 + b (kappa r / "
+                               "(dim - 1))^2) elsewhere (0: the fit as read)",
                                nullptr, unbiased, &unbiased, nullptr));
     p.curvature_remove_fit_bias = unbiased == PETSC_TRUE;
   }

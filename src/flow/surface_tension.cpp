@@ -82,14 +82,47 @@ SurfaceTensionStats jumps(const Grid& grid, const RegionSurfaces& surfaces,
   std::vector<std::vector<mls::SurfaceResult>> fits(points.size());
   for (size_t r = 0; r < points.size(); ++r)
     fits[r] = surfaces.query_batch(static_cast<int>(r), points[r]);
+  // In 2D the fit bias's curvature-variation part needs kappa_ss at each fitted foot
+  // (without_quadratic_fit_bias): two more fits per foot, in one batch per region. Only on
+  // liquid-gas faces: a gas-gas film ends at a junction, where the curvature turns within a
+  // fit's support and the series says nothing (taken there too, the settled double bubbles'
+  // rims read 3.7% and 4.5% off 120 degrees instead of 1.05% and 1.15%, the four bubbles
+  // 3.22% instead of 0.98%).
+  std::vector<std::vector<double>> kappa_ss(points.size());
+  std::vector<std::vector<char>> liquid_gas(points.size());  // the fit serves such a face
+  if (remove_fit_bias && Dim == 2) {
+    for (size_t r = 0; r < points.size(); ++r) liquid_gas[r].assign(fits[r].size(), 0);
+    for (const InterfaceFace& face : interface_faces) {
+      if (face.k != 1.0) continue;
+      if (face.fit_a != kNoFit) liquid_gas[face.a][face.fit_a] = 1;
+      if (face.fit_b != kNoFit) liquid_gas[face.b][face.fit_b] = 1;
+    }
+    for (size_t r = 0; r < points.size(); ++r) {
+      std::vector<ArcFoot> feet;
+      std::vector<size_t> fitted;  // their places in fits[r]
+      for (size_t f = 0; f < fits[r].size(); ++f) {
+        const mls::SurfaceResult& fit = fits[r][f];
+        if (!liquid_gas[r][f] ||
+            !mls::has_surface_geometry(static_cast<mls::SurfaceStatus>(fit.status)))
+          continue;
+        fitted.push_back(f);
+        feet.push_back({{fit.foot[0], fit.foot[1]}, {fit.normal[0], fit.normal[1]}, fit.curvature});
+      }
+      const std::vector<double> along =
+          curvatures_along_arc_2d(surfaces, static_cast<int>(r), feet, h);
+      kappa_ss[r].assign(fits[r].size(), 0.0);
+      for (size_t a = 0; a < fitted.size(); ++a) kappa_ss[r][fitted[a]] = along[a];
+    }
+  }
   // Curvature of region r's surface at its point `fit`, when its fit has one.
   auto curvature_of = [&](long region, size_t fit, double* kappa) {
     if (fit == kNoFit) return false;
     const mls::SurfaceResult& sample = fits[region][fit];
     if (!mls::has_surface_geometry(static_cast<mls::SurfaceStatus>(sample.status))) return false;
-    *kappa = remove_fit_bias
-                 ? without_quadratic_fit_bias(Dim, sample.curvature, surfaces.params().fit_radius)
-                 : sample.curvature;
+    *kappa = remove_fit_bias ? without_quadratic_fit_bias(Dim, sample.curvature,
+                                                          surfaces.params().fit_radius,
+                                                          Dim == 2 ? kappa_ss[region][fit] : 0.0)
+                             : sample.curvature;
     return true;
   };
   for (const InterfaceFace& face : interface_faces) {

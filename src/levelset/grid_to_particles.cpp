@@ -257,45 +257,6 @@ double quadratic_fit_offset(int dim, double kappa, double kappa_ss, double radiu
   return c * (kappa * kappa * kappa + variation) * r2 * r2;
 }
 
-// A 2D foot of curvature kappa whose kappa_ss is wanted: the three-point second difference of
-// the fitted curvature over the feet of foot +- h t (t the tangent; their distances from the
-// foot, a little under h on a curve), 0 where either fit fails or turns (normals more than 25
-// degrees apart: a tip or the end of a sheet, where the series says nothing).
-struct ArcFoot {
-  double foot[2], normal[2], kappa;
-};
-
-// kappa_ss at every foot of `feet` on `region`'s surface, the side fits in one batch.
-std::vector<double> curvatures_along_arc_2d(const RegionSurfaces& surfaces, int region,
-                                            const std::vector<ArcFoot>& feet, double h) {
-  std::vector<double> points;  // foot - h t, foot + h t of each foot
-  points.reserve(4 * feet.size());
-  for (const ArcFoot& f : feet)
-    for (const double side : {-1.0, 1.0}) {
-      points.push_back(f.foot[0] - side * h * f.normal[1]);
-      points.push_back(f.foot[1] + side * h * f.normal[0]);
-    }
-  const std::vector<mls::SurfaceResult> sides = surfaces.query_batch(region, points);
-  std::vector<double> kappa_ss(feet.size(), 0.0);
-  for (size_t a = 0; a < feet.size(); ++a) {
-    const ArcFoot& f = feet[a];
-    double slope_sum = 0.0, span = 0.0;  // sum of (kappa_side - kappa) / d_side, d_- + d_+
-    bool usable = true;
-    for (int side = 0; side < 2 && usable; ++side) {
-      const mls::SurfaceResult& fit = sides[2 * a + side];
-      const double distance = std::hypot(fit.foot[0] - f.foot[0], fit.foot[1] - f.foot[1]);
-      usable = mls::has_surface_geometry(static_cast<mls::SurfaceStatus>(fit.status)) &&
-               fit.normal[0] * f.normal[0] + fit.normal[1] * f.normal[1] >= 0.9 &&
-               distance >= 0.5 * h;
-      if (!usable) break;
-      slope_sum += (fit.curvature - f.kappa) / distance;
-      span += distance;
-    }
-    if (usable) kappa_ss[a] = 2.0 * slope_sum / span;
-  }
-  return kappa_ss;
-}
-
 // Whether the cell holding x sees exactly two regions' level sets within `reach`, one liquid
 // and one gas: a liquid-gas sheet away from junctions (settle_onto_mls_surfaces in
 // tracking.hpp says why gas-gas films are left out).

@@ -205,7 +205,7 @@ TEST(SurfaceTension, CurvatureFitsOfASphereHaveRoomForCrowdedParticles3D) {
 // (dim - 1))^2) (b = 0.0901 in 2D, 0.1140 in 3D: the Wendland kernel's moments), read at
 // r = 3 h on a drop of radius 4.8 h (D/h 9.6): exact circles and spheres read 1.036 and 1.046
 // there, and the seeded drop's faces 1.041 and 1.055 (mean |kappa| R / (dim - 1)). With the
-// bias taken off (-curvature_remove_fit_bias) they read 1.0055 and 1.0092: the rest is the
+// bias taken off (-curvature_remove_fit_bias) they read 1.0062 and 1.0092: the rest is the
 // seeded particles' own, so the test asks for 1 within 1% and at most a quarter of the
 // excess left.
 TEST(SurfaceTension, FitBiasOfACircleAndASphereComesOff) {
@@ -242,6 +242,62 @@ TEST(SurfaceTension, FitBiasOfACircleAndASphereComesOff) {
     EXPECT_LT(reading[1] - 1.0, 0.25 * (reading[0] - 1.0)) << dim << "D";
     MLSLS_CALL(VecDestroy(&jump));
   }
+}
+
+// The fit's smoothing of curvature variations (flow/surface_tension.hpp): on the capillary
+// wave (inputs/validation/capillary_wave_2d.opts: a0 = 0.01, wavelength 1, 32 cells a
+// wavelength, liquid below) the curvature's cos(k x) mode is a0 k^2 (1 - 3 (a0 k)^2 / 8), and
+// the quadratic over r = 3 h reads it low by b (k r)^2 / 3 = 1.04% (kappa_ss = -k^2 kappa; the
+// circle's part, kappa^3, is (a0 k)^2 smaller). Read from the jumps of the faces the interface
+// crosses (kappa = -jump / gamma, the liquid below): 1.39% low as fitted, and
+// -curvature_remove_fit_bias, which takes b r^2 (kappa^3 + kappa_ss / 3) off on 2D liquid-gas
+// faces, adds 1.01% to the mode, leaving 0.38% (the series' next term: 1.85%, 0.38%, 0.11%,
+// 0.02% at 16, 32, 64, 128 cells a wavelength, against 5.8%, 1.39%, 0.37%, 0.09% as fitted).
+TEST(SurfaceTension, FitSmoothingOfACapillaryWaveComesOff2D) {
+  const double a0 = 0.01, k = 2.0 * M_PI, gamma = 1.0;
+  const Parameters p = testing::parameters_from(
+      "-options_file " MLSLS_SOURCE_DIR
+      "/inputs/validation/capillary_wave_2d.opts -output_every 0 -output_dir " +
+      testing::scratch_directory("fit_smoothing_wave"));
+  Simulation simulation(PETSC_COMM_WORLD, p);
+  simulation.initialize();
+  const Grid& grid = simulation.grid();
+  const TrackingParameters fit = curvature_fit_parameters(p);
+  const Particles particles = particles_for_curvature_fits(simulation, p);
+  Vec jump = nullptr;
+  MLSLS_CALL(DMCreateGlobalVector(grid.face_dm(), &jump));
+  const long nx = grid.cells()[0], ny = grid.cells()[1];
+  const double h = grid.h(), width = nx * h;
+  double mode[2];  // (2 / L) sum kappa cos(k x) h over the interface's crossing faces / a0 k^2
+  for (const bool unbiased : {false, true}) {
+    const SurfaceTensionStats stats =
+        surface_tension_jumps(grid, fit, particles, simulation.regions(), simulation.chi(),
+                              simulation.phi(), gamma, 1e300, jump, unbiased);
+    EXPECT_EQ(stats.no_curvature, 0);
+    const std::vector<double> faces = testing::gather_natural(grid.face_dm(), jump);
+    double sum = 0.0;
+    long crossings = 0;
+    for (long i = 0; i < nx; ++i)
+      for (long j = 1; j < ny; ++j) {  // the y-face below cell (i, j)
+        const double value = faces[2 * (j * (nx + 1) + i) + 1];
+        if (value == 0.0) continue;
+        sum += -value / gamma * std::cos(k * (grid.lower()[0] + (i + 0.5) * h)) * h;
+        ++crossings;
+      }
+    EXPECT_EQ(crossings, nx);  // one crossing face a column
+    mode[unbiased] = 2.0 / width * sum / (a0 * k * k);
+  }
+  const double exact = 1.0 - 3.0 / 8.0 * (a0 * k) * (a0 * k);  // of a0 k^2
+  const double smoothing = 0.0901 * std::pow(k * p.curvature_mls_radius * h, 2) / 3.0;
+  PetscPrintf(PETSC_COMM_WORLD,
+              "capillary wave, 32 cells a wavelength, fits at r = 3 h: curvature mode %+.3f%% "
+              "off as fitted, %+.3f%% without the fit's bias (its smoothing b (k r)^2 / 3: "
+              "%.3f%%)\n",
+              100 * (mode[0] / exact - 1), 100 * (mode[1] / exact - 1), 100 * smoothing);
+  EXPECT_LT(mode[0], exact * (1.0 - 0.5 * smoothing));  // the smoothing is there to take off
+  EXPECT_NEAR(mode[1] - mode[0], smoothing, 0.1 * smoothing);  // and that is what comes off
+  EXPECT_NEAR(mode[1], exact, 0.5 * smoothing);
+  MLSLS_CALL(VecDestroy(&jump));
 }
 
 }  // namespace

@@ -10,7 +10,8 @@
 // eta cos(k x) dx over the box (eta from the smoothed liquid fraction of each column) against
 // a0 cos(omega0 t), omega0^2 = gamma k^3 / (rho1 + rho2), in units of a0. Basilisk's viscous
 // figures against Prosperetti's solution (0.0069 at 32 points per wavelength) are the bar of
-// VALIDATION.md; ours, inviscid, is 0.096 here and stays open (issue 5).
+// VALIDATION.md; ours, inviscid, is 0.070 here (0.097 with the fits' curvature bias and
+// smoothing left on) and stays open (issue 5).
 #include <gtest/gtest.h>
 
 #include <algorithm>

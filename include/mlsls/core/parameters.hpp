@@ -146,12 +146,15 @@ struct Parameters {
   // tracking's own fits keep -tracking_mls_radius. Wider than the tracking's 2: the
   // curvature of moving particles is noise-limited (see flow_step.cpp).
   double curvature_mls_radius = 3.0;
-  // The curvature fits' own bias on a circle or sphere taken off (flow/surface_tension.hpp,
+  // The curvature fits' own bias taken off (flow/surface_tension.hpp,
   // without_quadratic_fit_bias): r = 3 cells reads a sphere of 4.8 cells' radius 4.6% too
-  // curved. Off by default: it leaves the fits' smoothing of curvature variations, which the
-  // bias had offset, uncorrected, and the inviscid mode-2 drop's frequency went from +0.60%
-  // to -2.27% off Lamb's at D/h 12.8 (+0.73% to +6.59% at 6.4). On for resting foams, whose
-  // equilibrium only the constant-curvature bias moves (the 3D double bubble's wall).
+  // curved. On 2D liquid-gas faces with the fits' smoothing of curvature variations too
+  // (kappa_ss), elsewhere the circle's or sphere's part only. Off by default: the inviscid
+  // mode-2 drop (ratio 1000) goes from +4.33%, +0.74%, +0.02% off Lamb's frequency at D/h
+  // 6.4, 12.8, 25.6 to -1.24%, -0.89%, -0.39% with it (the circle's part alone: +6.59% and
+  // -2.27% at 6.4 and 12.8), the capillary wave's period from +2.0% to +1.5% (its input takes
+  // it). On for resting foams, whose equilibrium only the constant-curvature bias moves (the
+  // 3D double bubble's wall).
   bool curvature_remove_fit_bias = false;
   // Smallest radius of curvature (cells) a surface-tension jump may use: |kappa| is cut to
   // (dim - 1) / (R_min h), the curvature of the smallest sphere the topology stage keeps

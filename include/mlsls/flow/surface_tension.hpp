@@ -32,24 +32,33 @@ inline double resolvable_curvature(int dim, double min_radius_cells, double h) {
   return (dim - 1) / (min_radius_cells * h);
 }
 
-// The curvature of a circle (2D) or sphere (3D) from the MLS curvature fit's reading of it.
-// The least-squares quadratic over the Wendland kernel of support r takes the circle's
-// quartic term s^4 / (8 R^3) into its s^2 coefficient, so that to leading order
-//   kappa_fit = kappa (1 + b (kappa r / (dim - 1))^2),
-//   b = (m0 m6 - m2 m4) / (4 (m0 m4 - m2^2)),  m_k the kernel's k-th moment over the samples:
+// The curvature from the MLS curvature fit's reading of it. The least-squares quadratic over
+// the Wendland kernel of support r takes the height function's quartic term f4 s^4 into its
+// s^2 coefficient: c2 = f2 + mu f4, mu = (m0 m6 - m2 m4) / (m0 m4 - m2^2), m_k the kernel's
+// k-th moment over the samples. On a circle or sphere that reads
+//   kappa_fit = kappa (1 + b (kappa r / (dim - 1))^2),  b = mu / (4 r^2):
 // 0.0901 along a line (2D), 0.1140 over a disk (3D). Quadratics fitted to exact circles and
 // spheres with r = 3 cells read kappa 8.5% and 10.9% high at a radius of 3.2 cells, 2.0% and
 // 2.6% at 6.4, 0.12% and 0.16% at 25.6 (b within 9% of those values down to 3.2 cells); in the
 // unequal 3D double bubble at h = 1/48 (small cap 4.8 cells) this bias alone accounts for the
-// wall's curvature reading 7.9% off. kappa (1 + c kappa^2) = kappa_fit is monotone and convex
-// for kappa > 0 (odd in kappa), so Newton from kappa_fit descends to its root for any bias.
-inline double without_quadratic_fit_bias(int dim, double kappa_fit, double fit_radius) {
+// wall's curvature reading 7.9% off. On a 2D curve f'''' = kappa_ss + 3 kappa^3 at the fit's
+// apex (kappa_ss the curvature's second derivative along the arc), so the whole leading term
+// is kappa_fit = kappa + b r^2 (kappa^3 + kappa_ss / 3): the fit also smooths curvature
+// variations, reading a wave of wavenumber k (kappa_ss = -k^2 kappa) low by b (k r)^2 / 3,
+// 1.0% at 32 cells a wavelength. surface_tension_jumps takes that part on 2D liquid-gas
+// faces only; in 3D only the sphere's part comes off (kappa_ss unused).
+// kappa + c (kappa^3 + s) = kappa_fit is monotone in kappa, so Newton from kappa_fit descends
+// to its root.
+inline double without_quadratic_fit_bias(int dim, double kappa_fit, double fit_radius,
+                                         double kappa_ss = 0.0) {
   const double b = dim == 2 ? 0.0901 : 0.1140;
   const double scale = fit_radius / (dim - 1);
   const double c = b * scale * scale;
+  const double variation = dim == 2 ? kappa_ss / 3.0 : 0.0;
   double kappa = kappa_fit;
   for (int iteration = 0; iteration < 8; ++iteration)
-    kappa -= (kappa * (1.0 + c * kappa * kappa) - kappa_fit) / (1.0 + 3.0 * c * kappa * kappa);
+    kappa -= (kappa * (1.0 + c * kappa * kappa) + c * variation - kappa_fit) /
+             (1.0 + 3.0 * c * kappa * kappa);
   return kappa;
 }
 
