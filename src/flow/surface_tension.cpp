@@ -119,10 +119,10 @@ SurfaceTensionStats jumps(const Grid& grid, const RegionSurfaces& surfaces,
     if (fit == kNoFit) return false;
     const mls::SurfaceResult& sample = fits[region][fit];
     if (!mls::has_surface_geometry(static_cast<mls::SurfaceStatus>(sample.status))) return false;
-    *kappa = remove_fit_bias ? without_quadratic_fit_bias(Dim, sample.curvature,
-                                                          surfaces.params().fit_radius,
-                                                          Dim == 2 ? kappa_ss[region][fit] : 0.0)
-                             : sample.curvature;
+    *kappa = remove_fit_bias
+                 ? without_quadratic_fit_bias(Dim, sample.curvature, surfaces.params().fit_radius,
+                                              Dim == 2 ? kappa_ss[region][fit] : 0.0)
+                 : sample.curvature;
     return true;
   };
   for (const InterfaceFace& face : interface_faces) {

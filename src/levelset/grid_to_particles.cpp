@@ -495,10 +495,9 @@ SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters&
           foot[d] = fits[f].foot[d], normal[d] = fits[f].normal[d];
         const bool ok = mls::has_surface_geometry(static_cast<mls::SurfaceStatus>(fits[f].status));
         // Back onto the surface the fit stands for, not the fit's own offset from it.
-        const double offset =
-            on_sheet[f]
-                ? quadratic_fit_offset(grid.dim(), fits[f].curvature, kappa_ss[f], t.mls_radius * h)
-                : 0.0;
+        const double offset = on_sheet[f] ? quadratic_fit_offset(grid.dim(), fits[f].curvature,
+                                                                 kappa_ss[f], t.mls_radius * h)
+                                          : 0.0;
         for (int d = 0; d < grid.dim(); ++d) foot[d] -= offset * normal[d];
         double d2 = 0.0, across = 0.0;
         for (int d = 0; d < grid.dim(); ++d) {

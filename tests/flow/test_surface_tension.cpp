@@ -294,7 +294,7 @@ TEST(SurfaceTension, FitSmoothingOfACapillaryWaveComesOff2D) {
               "off as fitted, %+.3f%% without the fit's bias (its smoothing b (k r)^2 / 3: "
               "%.3f%%)\n",
               100 * (mode[0] / exact - 1), 100 * (mode[1] / exact - 1), 100 * smoothing);
-  EXPECT_LT(mode[0], exact * (1.0 - 0.5 * smoothing));  // the smoothing is there to take off
+  EXPECT_LT(mode[0], exact * (1.0 - 0.5 * smoothing));         // the smoothing is there to take off
   EXPECT_NEAR(mode[1] - mode[0], smoothing, 0.1 * smoothing);  // and that is what comes off
   EXPECT_NEAR(mode[1], exact, 0.5 * smoothing);
   MLSLS_CALL(VecDestroy(&jump));
