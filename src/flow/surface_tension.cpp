@@ -89,30 +89,17 @@ SurfaceTensionStats jumps(const Grid& grid, const RegionSurfaces& surfaces,
   // rims read 3.7% and 4.5% off 120 degrees instead of 1.05% and 1.15%, the four bubbles
   // 3.22% instead of 0.98%).
   std::vector<std::vector<double>> kappa_ss(points.size());
-  std::vector<std::vector<char>> liquid_gas(points.size());  // the fit serves such a face
   if (remove_fit_bias && Dim == 2) {
+    std::vector<std::vector<char>> liquid_gas(points.size());  // the fit serves such a face
     for (size_t r = 0; r < points.size(); ++r) liquid_gas[r].assign(fits[r].size(), 0);
     for (const InterfaceFace& face : interface_faces) {
       if (face.k != 1.0) continue;
       if (face.fit_a != kNoFit) liquid_gas[face.a][face.fit_a] = 1;
       if (face.fit_b != kNoFit) liquid_gas[face.b][face.fit_b] = 1;
     }
-    for (size_t r = 0; r < points.size(); ++r) {
-      std::vector<ArcFoot> feet;
-      std::vector<size_t> fitted;  // their places in fits[r]
-      for (size_t f = 0; f < fits[r].size(); ++f) {
-        const mls::SurfaceResult& fit = fits[r][f];
-        if (!liquid_gas[r][f] ||
-            !mls::has_surface_geometry(static_cast<mls::SurfaceStatus>(fit.status)))
-          continue;
-        fitted.push_back(f);
-        feet.push_back({{fit.foot[0], fit.foot[1]}, {fit.normal[0], fit.normal[1]}, fit.curvature});
-      }
-      const std::vector<double> along =
-          curvatures_along_arc_2d(surfaces, static_cast<int>(r), feet, h);
-      kappa_ss[r].assign(fits[r].size(), 0.0);
-      for (size_t a = 0; a < fitted.size(); ++a) kappa_ss[r][fitted[a]] = along[a];
-    }
+    for (size_t r = 0; r < points.size(); ++r)
+      kappa_ss[r] =
+          curvatures_along_arc_2d(surfaces, static_cast<int>(r), fits[r], liquid_gas[r], h);
   }
   // Curvature of region r's surface at its point `fit`, when its fit has one.
   auto curvature_of = [&](long region, size_t fit, double* kappa) {

@@ -468,24 +468,14 @@ SettleStats settle_onto_mls_surfaces(const Grid& grid, const TrackingParameters&
       // after the first pass only those sheets go on: elsewhere each pass would add the
       // fit's offset again (tracking.hpp).
       std::vector<char> goes_on(fitted.size(), 0), on_sheet(fitted.size(), 0);
-      std::vector<size_t> arc_of;  // fits whose kappa_ss is wanted (2D), in order
-      std::vector<ArcFoot> arc_feet;
+      std::vector<char> arc(fitted.size(), 0);  // kappa_ss wanted (2D)
       for (size_t f = 0; f < fitted.size(); ++f) {
         on_sheet[f] = offset_removal && offset_removal_applies(*offset_removal, fits[f].foot,
                                                                (t.mls_radius + 1.0) * h);
         goes_on[f] = !(offset_removal && stats.passes > 0 && !on_sheet[f]);
-        const bool ok = mls::has_surface_geometry(static_cast<mls::SurfaceStatus>(fits[f].status));
-        if (goes_on[f] && ok && on_sheet[f] && grid.dim() == 2) {
-          arc_of.push_back(f);
-          arc_feet.push_back({{fits[f].foot[0], fits[f].foot[1]},
-                              {fits[f].normal[0], fits[f].normal[1]},
-                              fits[f].curvature});
-        }
+        arc[f] = goes_on[f] && on_sheet[f] && grid.dim() == 2;
       }
-      const std::vector<double> arc_kappa_ss =
-          curvatures_along_arc_2d(surfaces, region, arc_feet, h);
-      std::vector<double> kappa_ss(fitted.size(), 0.0);
-      for (size_t a = 0; a < arc_of.size(); ++a) kappa_ss[arc_of[a]] = arc_kappa_ss[a];
+      const std::vector<double> kappa_ss = curvatures_along_arc_2d(surfaces, region, fits, arc, h);
       for (size_t f = 0; f < fitted.size(); ++f) {
         if (!goes_on[f]) continue;
         const size_t k = fitted[f];

@@ -118,31 +118,37 @@ std::vector<mls::SurfaceResult> RegionSurfaces::query_batch(
 }
 
 std::vector<double> curvatures_along_arc_2d(const RegionSurfaces& surfaces, int region,
-                                            const std::vector<ArcFoot>& feet, double h) {
-  std::vector<double> points;  // foot - h t, foot + h t of each foot
-  points.reserve(4 * feet.size());
-  for (const ArcFoot& f : feet)
+                                            const std::vector<mls::SurfaceResult>& fits,
+                                            const std::vector<char>& wanted, double h) {
+  std::vector<size_t> at;      // the fits taken, in order
+  std::vector<double> points;  // foot - h t, foot + h t of each
+  for (size_t f = 0; f < fits.size(); ++f) {
+    if (!wanted[f] || !mls::has_surface_geometry(static_cast<mls::SurfaceStatus>(fits[f].status)))
+      continue;
+    at.push_back(f);
     for (const double side : {-1.0, 1.0}) {
-      points.push_back(f.foot[0] - side * h * f.normal[1]);
-      points.push_back(f.foot[1] + side * h * f.normal[0]);
+      points.push_back(fits[f].foot[0] - side * h * fits[f].normal[1]);
+      points.push_back(fits[f].foot[1] + side * h * fits[f].normal[0]);
     }
+  }
   const std::vector<mls::SurfaceResult> sides = surfaces.query_batch(region, points);
-  std::vector<double> kappa_ss(feet.size(), 0.0);
-  for (size_t a = 0; a < feet.size(); ++a) {
-    const ArcFoot& f = feet[a];
+  std::vector<double> kappa_ss(fits.size(), 0.0);
+  for (size_t a = 0; a < at.size(); ++a) {
+    const mls::SurfaceResult& centre = fits[at[a]];
     double slope_sum = 0.0, span = 0.0;  // sum of (kappa_side - kappa) / d_side, d_- + d_+
     bool usable = true;
     for (int side = 0; side < 2 && usable; ++side) {
       const mls::SurfaceResult& fit = sides[2 * a + side];
-      const double distance = std::hypot(fit.foot[0] - f.foot[0], fit.foot[1] - f.foot[1]);
+      const double distance =
+          std::hypot(fit.foot[0] - centre.foot[0], fit.foot[1] - centre.foot[1]);
       usable = mls::has_surface_geometry(static_cast<mls::SurfaceStatus>(fit.status)) &&
-               fit.normal[0] * f.normal[0] + fit.normal[1] * f.normal[1] >= 0.9 &&
+               fit.normal[0] * centre.normal[0] + fit.normal[1] * centre.normal[1] >= 0.9 &&
                distance >= 0.5 * h;
       if (!usable) break;
-      slope_sum += (fit.curvature - f.kappa) / distance;
+      slope_sum += (fit.curvature - centre.curvature) / distance;
       span += distance;
     }
-    if (usable) kappa_ss[a] = 2.0 * slope_sum / span;
+    if (usable) kappa_ss[at[a]] = 2.0 * slope_sum / span;
   }
   return kappa_ss;
 }

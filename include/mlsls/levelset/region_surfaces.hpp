@@ -62,17 +62,14 @@ class RegionSurfaces {
 #endif
 };
 
-// A 2D foot on a region's surface, with its normal and fitted curvature kappa.
-struct ArcFoot {
-  double foot[2], normal[2], kappa;
-};
-
-// kappa_ss, the second derivative of the curvature along the arc, at every foot of `feet` on
-// `region`'s surface: the three-point second difference of the fitted curvature over the
-// feet of foot +- h t (t the tangent; their distances from the foot, a little under h on a
-// curve), the side fits in one batch; 0 where either fit fails or turns (normals more than
-// 25 degrees apart: a tip or the end of a sheet, where the series says nothing).
+// kappa_ss, the second derivative of the curvature along the arc, at the foot of every fit
+// of `fits` (region's own, from query_batch) that `wanted` marks and that has a surface: the
+// three-point second difference of the fitted curvature over the feet of foot +- h t (t the
+// tangent; their distances from the foot, a little under h on a curve), the side fits in
+// one batch. 0 elsewhere, and where either side fit fails or turns (normals more than 25
+// degrees apart: a tip or the end of a sheet, where the series says nothing).
 std::vector<double> curvatures_along_arc_2d(const RegionSurfaces& surfaces, int region,
-                                            const std::vector<ArcFoot>& feet, double h);
+                                            const std::vector<mls::SurfaceResult>& fits,
+                                            const std::vector<char>& wanted, double h);
 
 }  // namespace mlsls
