@@ -62,7 +62,7 @@ mlsls_add_mpi_test(test_static_drop SOURCES validation/test_static_drop.cpp)
 # The inviscid mode-2 drop runs inputs/validation/oscillating_drop_2d.opts from the source tree.
 mlsls_add_mpi_test(test_oscillating_drop SOURCES validation/test_oscillating_drop.cpp)
 target_compile_definitions(test_oscillating_drop PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-# The inviscid capillary wave runs inputs/validation/capillary_wave_2d.opts from the source tree.
+# The capillary waves run inputs/validation/capillary_wave_{,viscous_}2d.opts from the source tree.
 mlsls_add_mpi_test(test_capillary_wave SOURCES validation/test_capillary_wave.cpp)
 target_compile_definitions(test_capillary_wave PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # A water drop translating through air: the gas keeps its own tangential velocity.

@@ -10,40 +10,21 @@
 // eta cos(k x) dx over the box (eta from the smoothed liquid fraction of each column) against
 // a0 cos(omega0 t), omega0^2 = gamma k^3 / (rho1 + rho2), in units of a0. Basilisk's viscous
 // figures against Prosperetti's solution (0.0069 at 32 points per wavelength) are the bar of
-// VALIDATION.md; ours, inviscid, is 0.070 here (0.097 with the fits' curvature bias and
-// smoothing left on) and stays open (issue 5).
+// VALIDATION.md, which the viscous wave below is measured against; inviscid, against the
+// cosine, it is 0.070 here (0.097 with the fits' curvature bias and smoothing left on).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <vector>
 
 #include "mlsls/app/simulation.hpp"
+#include "mlsls/scene/capillary_wave.hpp"
 #include "support/test_support.hpp"
 
 namespace mlsls {
 namespace {
-
-// a(t): the cos(k x) mode of the liquid layer's height over the box.
-double wave_amplitude(const Simulation& simulation, long liquid) {
-  const Grid& grid = simulation.grid();
-  const std::vector<double> chi = testing::gather_natural(grid.cell_dm(), simulation.chi());
-  const std::vector<double> phi = testing::gather_natural(grid.cell_dm(), simulation.phi());
-  const long nx = grid.cells()[0], ny = grid.cells()[1];
-  const double h = grid.h(), eps = 1.5 * h, width = nx * h;
-  double amplitude = 0.0;
-  for (long i = 0; i < nx; ++i) {
-    double height = 0.0;  // liquid height of the column above the bottom wall
-    for (long j = 0; j < ny; ++j) {
-      const long c = j * nx + i;
-      const double s = std::lround(chi[c]) == liquid ? phi[c] : -phi[c];  // signed distance
-      height += smoothed_heaviside(-s, eps) * h;
-    }
-    const double eta = height - 0.5 * ny * h;  // the layer fills the lower half
-    amplitude += 2.0 / width * eta * std::cos(2.0 * M_PI * (i + 0.5) * h) * h;
-  }
-  return amplitude;
-}
 
 TEST(CapillaryWave, InviscidWaveGainsNoEnergy2D) {
   const double a0 = 0.01, k = 2.0 * M_PI, gamma = 1.0, width = 2.0;
@@ -65,7 +46,7 @@ TEST(CapillaryWave, InviscidWaveGainsNoEnergy2D) {
   while (simulation.time() < p.end_time * (1.0 - 1e-12)) {
     simulation.step();
     largest_gain = std::max(largest_gain, simulation.energy().total() - initial);
-    const double error = wave_amplitude(simulation, liquid) - a0 * std::cos(omega * simulation.time());
+    const double error = capillary_wave_mode(simulation.grid(), simulation.chi(), simulation.phi(), liquid, k) - a0 * std::cos(omega * simulation.time());
     squared_error += error * error;
     ++samples;
   }
@@ -77,6 +58,73 @@ TEST(CapillaryWave, InviscidWaveGainsNoEnergy2D) {
               static_cast<int>(simulation.step_index()), simulation.time(), oscillation,
               largest_gain, largest_gain / oscillation, rms);
   EXPECT_LT(largest_gain, 0.25 * oscillation);
+}
+
+// The reference itself: released from rest (a(0) = a0, a'(0) = 0), and the inviscid wave
+// as the viscosity vanishes; the Faddeeva function against Abramowitz & Stegun's table 7.9
+// (w(1 + i)) and its reflection below the real axis.
+TEST(CapillaryWave, ProsperettisSolutionStartsFromRestAndTendsToTheInviscidWave) {
+  const std::complex<double> w = faddeeva({1.0, 1.0});
+  EXPECT_NEAR(w.real(), 0.30474420525691, 1e-13);
+  EXPECT_NEAR(w.imag(), 0.20821893820283, 1e-13);
+  const std::complex<double> z(0.3, -0.7), reflected = 2.0 * std::exp(-z * z) - faddeeva(-z);
+  EXPECT_NEAR(std::abs(faddeeva(z) - reflected), 0.0, 1e-13);
+  const double k = 2.0 * M_PI, omega = std::sqrt(k * k * k / 2.0);
+  const CapillaryWave viscous{k, 0.0182571749236, 1.0, 1.0, 1.0};
+  EXPECT_NEAR(capillary_wave_amplitude(viscous, 0.0), 1.0, 1e-12);
+  const double dt = 1e-6;  // a(dt) - a(0) = a''(0) dt^2 / 2 from rest
+  EXPECT_NEAR(capillary_wave_amplitude(viscous, dt) - 1.0, 0.0, omega * omega * dt * dt);
+  // Viscosity damps: after 25 radians the wave lies well inside the inviscid one.
+  const double t = 2.2426211256;
+  const double a = capillary_wave_amplitude(viscous, t);
+  EXPECT_LT(std::fabs(a), std::fabs(std::cos(omega * t)));
+  // The vortex layer between the two fluids damps as sqrt(nu): a - cos(omega0 t) = -18.75
+  // sqrt(nu) at omega0 t = 25 (2e-5 at nu = 1e-12), so the limit is taken at nu = 1e-16.
+  const CapillaryWave faint{k, 1e-16, 1.0, 1.0, 1.0};
+  for (double s : {0.1, 0.5, 1.0, 2.2426211256})
+    EXPECT_NEAR(capillary_wave_amplitude(faint, s), std::cos(omega * s), 1e-6) << "t " << s;
+}
+
+// The viscous wave of inputs/validation/capillary_wave_viscous_2d.opts (Basilisk's capwave
+// set-up) at 16 points per wavelength to omega0 t = 25, the mode amplitude after every step
+// against Prosperetti's solution: RMS 0.0139 a0 measured (1 rank here; 0.0071 at 32 points,
+// 0.0014 at 64, README). Basilisk's 0.024 at 16 points per wavelength is the bar.
+constexpr double kBasiliskRmsAt16 = 0.024;
+
+TEST(CapillaryWave, ViscousWaveFollowsProsperettisSolution2D) {
+  const double a0 = 0.01, k = 2.0 * M_PI;
+  const Parameters p = testing::parameters_from(
+      "-options_file " MLSLS_SOURCE_DIR
+      "/inputs/validation/capillary_wave_viscous_2d.opts -grid_cells 32 -output_every 0 "
+      "-output_dir " +
+      testing::scratch_directory("capillary_wave_viscous"));
+  const CapillaryWave exact{k, p.liquid_viscosity / p.liquid_density, p.surface_tension,
+                            p.liquid_density, p.gas_density};
+  Simulation simulation(PETSC_COMM_WORLD, p);
+  simulation.initialize();
+  long liquid = -1;
+  for (const Region& r : simulation.regions().rows())
+    if (r.phase == Phase::liquid) liquid = r.id;
+  ASSERT_GE(liquid, 0);
+  double squared_error = 0.0;
+  long samples = 0;
+  while (simulation.time() < p.end_time * (1.0 - 1e-12)) {
+    simulation.step();
+    const double a = capillary_wave_mode(simulation.grid(), simulation.chi(), simulation.phi(),
+                                          liquid, k) / a0;
+    const double error = a - capillary_wave_amplitude(exact, simulation.time());
+    squared_error += error * error;
+    ++samples;
+  }
+  const double rms = std::sqrt(squared_error / static_cast<double>(samples));
+  PetscPrintf(PETSC_COMM_WORLD,
+              "viscous capillary wave 2D, 16 points per wavelength, %d steps to omega0 t = %.1f: "
+              "amplitude RMS error %.4f a0 against Prosperetti (Basilisk %.3f)\n",
+              static_cast<int>(simulation.step_index()),
+              simulation.time() * std::sqrt(p.surface_tension * k * k * k /
+                                            (p.liquid_density + p.gas_density)),
+              rms, kBasiliskRmsAt16);
+  EXPECT_LT(rms, kBasiliskRmsAt16);
 }
 
 }  // namespace
