@@ -5,6 +5,7 @@
 //   mpirun -n 2 mlsls-bench advect [-dim 3] [-grid_cells 64,128] [-schemes maccormack]
 //   mpirun -n 2 mlsls-bench rising_bubble [-cases 1,2] [-resolutions 40,80,160]
 //   mpirun -n 2 mlsls-bench foam [-cases plateau,double_unequal] [-resolutions 64,128]
+//   mpirun -n 2 mlsls-bench capillary_wave [-resolutions 8,16,32,64]
 #include <petscsys.h>
 
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include <string>
 
 #include "advect_bench.hpp"
+#include "capillary_wave_bench.hpp"
 #include "foam_bench.hpp"
 #include "mlsls/mls/curvature_bench.hpp"
 #include "pressure_bench.hpp"
@@ -89,7 +91,15 @@ const char kUsage[] =
     "              -dim 2|3 [2] (3: the Plateau borders' dihedral angles and the 3D double\n"
     "              bubble of validation/double_bubble_3d.opts in its box at h = 1/n)\n"
     "              -case_options \"OPTIONS\" appended to every case's (-restart FILE ...)\n"
-    "              -output_dir DIR [output/bench_foam]  -table 0|1\n";
+    "              -output_dir DIR [output/bench_foam]  -table 0|1\n"
+    "  capillary_wave  The viscous capillary wave (VALIDATION.md), inputs/validation/\n"
+    "              capillary_wave_viscous_2d.opts (Basilisk's capwave set-up) to omega0 t = 25\n"
+    "              at n points per wavelength: the RMS error of the wave's mode amplitude\n"
+    "              against Prosperetti's solution (units of a0), Basilisk's beside it,\n"
+    "              s_per_step of each stage. Any ranks.\n"
+    "              -resolutions LIST [8,16,32,64]  -inputs DIR [inputs/validation]\n"
+    "              -case_options \"OPTIONS\" appended to every run's (-max_dt 1.1e-3 ...)\n"
+    "              -output_dir DIR [output/bench_capillary_wave]  -table 0|1\n";
 
 int rising_bubble(int argc, char** argv) {
   mlsls::bench::RisingBubbleBenchOptions options;
@@ -124,6 +134,26 @@ int foam(int argc, char** argv) {
     int rank = 0;
     MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
     std::fprintf(stderr, "mlsls-bench foam: error on rank %d: %s\n", rank, e.what());
+    std::fflush(stderr);
+    MPI_Abort(PETSC_COMM_WORLD, 3);
+  }
+  return 3;
+}
+
+int capillary_wave(int argc, char** argv) {
+  mlsls::bench::CapillaryWaveBenchOptions options;
+  std::string error;
+  if (!mlsls::bench::parse_capillary_wave_bench_args(argc, argv, options, error)) {
+    PetscFPrintf(PETSC_COMM_WORLD, stderr, "mlsls-bench capillary_wave: %s\n%s", error.c_str(),
+                 kUsage);
+    return 2;
+  }
+  try {
+    return mlsls::bench::run_capillary_wave_bench(options, stdout);
+  } catch (const std::exception& e) {
+    int rank = 0;
+    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+    std::fprintf(stderr, "mlsls-bench capillary_wave: error on rank %d: %s\n", rank, e.what());
     std::fflush(stderr);
     MPI_Abort(PETSC_COMM_WORLD, 3);
   }
@@ -222,6 +252,8 @@ int main(int argc, char** argv) {
     status = rising_bubble(argc - 2, argv + 2);
   } else if (which == "foam") {
     status = foam(argc - 2, argv + 2);
+  } else if (which == "capillary_wave") {
+    status = capillary_wave(argc - 2, argv + 2);
   } else {
     std::fprintf(stderr, "mlsls-bench: unknown case '%s'\n%s", which.c_str(), kUsage);
   }

@@ -70,7 +70,8 @@ double capillary_wave_amplitude(const CapillaryWave& wave, double t) {
   const Eigen::Vector4cd z = Eigen::EigenSolver<Eigen::Matrix4d>(companion, false).eigenvalues();
   const double one_minus_4beta = 1.0 - 4.0 * beta;
   double a = 4.0 * one_minus_4beta * nu_k2 * nu_k2 /
-             (8.0 * one_minus_4beta * nu_k2 * nu_k2 + omega0_squared) * std::erfc(std::sqrt(nu_k2 * t));
+             (8.0 * one_minus_4beta * nu_k2 * nu_k2 + omega0_squared) *
+             std::erfc(std::sqrt(nu_k2 * t));
   const std::complex<double> i(0.0, 1.0);
   std::complex<double> sum = 0.0;
   for (int r = 0; r < 4; ++r) {

@@ -46,7 +46,9 @@ TEST(CapillaryWave, InviscidWaveGainsNoEnergy2D) {
   while (simulation.time() < p.end_time * (1.0 - 1e-12)) {
     simulation.step();
     largest_gain = std::max(largest_gain, simulation.energy().total() - initial);
-    const double error = capillary_wave_mode(simulation.grid(), simulation.chi(), simulation.phi(), liquid, k) - a0 * std::cos(omega * simulation.time());
+    const double error =
+        capillary_wave_mode(simulation.grid(), simulation.chi(), simulation.phi(), liquid, k) -
+        a0 * std::cos(omega * simulation.time());
     squared_error += error * error;
     ++samples;
   }
@@ -110,8 +112,8 @@ TEST(CapillaryWave, ViscousWaveFollowsProsperettisSolution2D) {
   long samples = 0;
   while (simulation.time() < p.end_time * (1.0 - 1e-12)) {
     simulation.step();
-    const double a = capillary_wave_mode(simulation.grid(), simulation.chi(), simulation.phi(),
-                                          liquid, k) / a0;
+    const double a =
+        capillary_wave_mode(simulation.grid(), simulation.chi(), simulation.phi(), liquid, k) / a0;
     const double error = a - capillary_wave_amplitude(exact, simulation.time());
     squared_error += error * error;
     ++samples;
@@ -121,8 +123,8 @@ TEST(CapillaryWave, ViscousWaveFollowsProsperettisSolution2D) {
               "viscous capillary wave 2D, 16 points per wavelength, %d steps to omega0 t = %.1f: "
               "amplitude RMS error %.4f a0 against Prosperetti (Basilisk %.3f)\n",
               static_cast<int>(simulation.step_index()),
-              simulation.time() * std::sqrt(p.surface_tension * k * k * k /
-                                            (p.liquid_density + p.gas_density)),
+              simulation.time() *
+                  std::sqrt(p.surface_tension * k * k * k / (p.liquid_density + p.gas_density)),
               rms, kBasiliskRmsAt16);
   EXPECT_LT(rms, kBasiliskRmsAt16);
 }

@@ -13,9 +13,9 @@
 namespace mlsls {
 
 struct CapillaryWave {
-  double wavenumber = 0.0;         // k (1/m)
+  double wavenumber = 0.0;           // k (1/m)
   double kinematic_viscosity = 0.0;  // nu, the same in both fluids (m^2/s); 0: inviscid
-  double surface_tension = 0.0;    // gamma (N/m)
+  double surface_tension = 0.0;      // gamma (N/m)
   double density_lower = 0.0, density_upper = 0.0;  // rho_1, rho_2 (kg/m^3)
 };
 
