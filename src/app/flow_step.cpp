@@ -94,7 +94,9 @@ void Simulation::solve_flow() {
       viscosity.push_back(r.phase == Phase::liquid ? p.liquid_viscosity : p.gas_viscosity);
     try {
       viscous_iterations_ =
-          viscous_->diffuse(dt_, face_density_, chi_, viscosity, face_velocity_).iterations;
+          viscous_->diffuse(dt_, face_density_, chi_, viscosity, face_velocity_,
+                            p.viscosity_crank_nicolson)
+              .iterations;
     } catch (const StepFailure& failure) {
       throw StepFailure(std::string("stage viscosity: ") + failure.what());
     }

@@ -235,6 +235,14 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
   PetscCall(PetscOptionsReal("-gas_viscosity", "Dynamic viscosity of gas regions (Pa s)", nullptr,
                              p.gas_viscosity, &p.gas_viscosity, nullptr));
   {
+    PetscBool cn = p.viscosity_crank_nicolson ? PETSC_TRUE : PETSC_FALSE;
+    PetscCall(PetscOptionsBool("-viscosity_crank_nicolson",
+                               "Viscous diffusion by Crank-Nicolson (second order in time) instead "
+                               "of backward Euler; stiff modes (nu dt / h^2 >> 1) ring",
+                               nullptr, cn, &cn, nullptr));
+    p.viscosity_crank_nicolson = cn == PETSC_TRUE;
+  }
+  {
     char text[256] = "";
     PetscBool set = PETSC_FALSE;
     PetscCall(PetscOptionsString(

@@ -201,9 +201,16 @@ void ViscousDiffusion::assemble(double dt, Vec face_density, Vec chi,
 
 ViscousSolveStats ViscousDiffusion::diffuse(double dt, Vec face_density, Vec chi,
                                             const std::vector<double>& region_viscosity,
-                                            Vec face_velocity) {
+                                            Vec face_velocity, bool crank_nicolson) {
   ViscousSolveStats stats;
-  assemble(dt, face_density, chi, region_viscosity, face_velocity);
+  assemble(crank_nicolson ? 0.5 * dt : dt, face_density, chi, region_viscosity, face_velocity);
+  if (crank_nicolson) {  // b = rho u* becomes 2 rho u* - A u* (wall rows: 0 - u* = 0)
+    Vec applied = nullptr;
+    MLSLS_CALL(VecDuplicate(rhs_, &applied));
+    MLSLS_CALL(MatMult(operator_, face_velocity, applied));
+    MLSLS_CALL(VecAXPBY(rhs_, -1.0, 2.0, applied));
+    MLSLS_CALL(VecDestroy(&applied));
+  }
   MLSLS_CALL(KSPSetOperators(ksp_, operator_, operator_));
   MLSLS_CALL(KSPSolve(ksp_, rhs_, face_velocity));
   KSPConvergedReason reason = KSP_CONVERGED_ITERATING;

@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <string>
 #include <vector>
 
 #include "mlsls/app/simulation.hpp"
@@ -88,45 +89,50 @@ TEST(CapillaryWave, ProsperettisSolutionStartsFromRestAndTendsToTheInviscidWave)
 }
 
 // The viscous wave of inputs/validation/capillary_wave_viscous_2d.opts (Basilisk's capwave
-// set-up) at 16 points per wavelength to omega0 t = 25, the mode amplitude after every step
-// against Prosperetti's solution: RMS 0.0139 a0 measured (1 rank here; 0.0071 at 32 points,
-// 0.0014 at 64, README). Basilisk's 0.024 at 16 points per wavelength is the bar.
-constexpr double kBasiliskRmsAt16 = 0.024;
+// set-up, Crank-Nicolson viscosity) to omega0 t = 25 at 16 and 32 points per wavelength, the
+// mode amplitude after every step against Prosperetti's solution: RMS 0.0152 and 0.0067 a0
+// measured (2 ranks here), within Basilisk's 0.024 and 0.0069, the bars (VALIDATION.md).
+struct ViscousWaveCase {
+  long points_per_wavelength;
+  double basilisk_rms;
+};
 
-TEST(CapillaryWave, ViscousWaveFollowsProsperettisSolution2D) {
+TEST(CapillaryWave, ViscousWaveFollowsProsperettisSolutionWithinBasilisksError2D) {
   const double a0 = 0.01, k = 2.0 * M_PI;
-  const Parameters p = testing::parameters_from(
-      "-options_file " MLSLS_SOURCE_DIR
-      "/inputs/validation/capillary_wave_viscous_2d.opts -grid_cells 32 -output_every 0 "
-      "-output_dir " +
-      testing::scratch_directory("capillary_wave_viscous"));
-  const CapillaryWave exact{k, p.liquid_viscosity / p.liquid_density, p.surface_tension,
-                            p.liquid_density, p.gas_density};
-  Simulation simulation(PETSC_COMM_WORLD, p);
-  simulation.initialize();
-  long liquid = -1;
-  for (const Region& r : simulation.regions().rows())
-    if (r.phase == Phase::liquid) liquid = r.id;
-  ASSERT_GE(liquid, 0);
-  double squared_error = 0.0;
-  long samples = 0;
-  while (simulation.time() < p.end_time * (1.0 - 1e-12)) {
-    simulation.step();
-    const double a =
-        capillary_wave_mode(simulation.grid(), simulation.chi(), simulation.phi(), liquid, k) / a0;
-    const double error = a - capillary_wave_amplitude(exact, simulation.time());
-    squared_error += error * error;
-    ++samples;
+  for (const ViscousWaveCase& c : {ViscousWaveCase{16, 0.024}, ViscousWaveCase{32, 0.0069}}) {
+    const Parameters p = testing::parameters_from(
+        "-options_file " MLSLS_SOURCE_DIR
+        "/inputs/validation/capillary_wave_viscous_2d.opts "
+        "-grid_cells " +
+        std::to_string(2 * c.points_per_wavelength) + " -output_every 0 -output_dir " +
+        testing::scratch_directory("capillary_wave_viscous"));
+    const CapillaryWave exact{k, p.liquid_viscosity / p.liquid_density, p.surface_tension,
+                              p.liquid_density, p.gas_density};
+    Simulation simulation(PETSC_COMM_WORLD, p);
+    simulation.initialize();
+    long liquid = -1;
+    for (const Region& r : simulation.regions().rows())
+      if (r.phase == Phase::liquid) liquid = r.id;
+    ASSERT_GE(liquid, 0);
+    double squared_error = 0.0;
+    long samples = 0;
+    while (simulation.time() < p.end_time * (1.0 - 1e-12)) {
+      simulation.step();
+      const double a =
+          capillary_wave_mode(simulation.grid(), simulation.chi(), simulation.phi(), liquid, k) /
+          a0;
+      const double error = a - capillary_wave_amplitude(exact, simulation.time());
+      squared_error += error * error;
+      ++samples;
+    }
+    const double rms = std::sqrt(squared_error / static_cast<double>(samples));
+    PetscPrintf(PETSC_COMM_WORLD,
+                "viscous capillary wave 2D, %ld points per wavelength, %d steps to t = %.4f s: "
+                "amplitude RMS error %.4f a0 against Prosperetti (Basilisk %.4f)\n",
+                c.points_per_wavelength, static_cast<int>(simulation.step_index()),
+                simulation.time(), rms, c.basilisk_rms);
+    EXPECT_LT(rms, c.basilisk_rms) << c.points_per_wavelength << " points per wavelength";
   }
-  const double rms = std::sqrt(squared_error / static_cast<double>(samples));
-  PetscPrintf(PETSC_COMM_WORLD,
-              "viscous capillary wave 2D, 16 points per wavelength, %d steps to omega0 t = %.1f: "
-              "amplitude RMS error %.4f a0 against Prosperetti (Basilisk %.3f)\n",
-              static_cast<int>(simulation.step_index()),
-              simulation.time() *
-                  std::sqrt(p.surface_tension * k * k * k / (p.liquid_density + p.gas_density)),
-              rms, kBasiliskRmsAt16);
-  EXPECT_LT(rms, kBasiliskRmsAt16);
 }
 
 }  // namespace

@@ -100,6 +100,10 @@ struct Parameters {
   double surface_tension = 0.025;
   double liquid_viscosity = 0.0;                    // Pa s; 0 with gas_viscosity 0: inviscid
   double gas_viscosity = 0.0;                       // Pa s
+  // Crank-Nicolson instead of backward Euler for the viscous diffusion (viscous_diffusion.hpp):
+  // second order in time, but stiff modes (nu dt / h^2 >> 1) ring instead of dying out.
+  // The viscous capillary wave at 32 points per wavelength: RMS 0.0067 instead of 0.0071.
+  bool viscosity_crank_nicolson = false;
   // Walls' tangential condition with viscosity, [2 d + s] the lower (s = 0) or upper wall of
   // axis d.
   std::array<WallSlip, 6> walls = {WallSlip::no_slip, WallSlip::no_slip, WallSlip::no_slip,

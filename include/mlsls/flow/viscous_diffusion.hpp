@@ -1,6 +1,8 @@
 // Optional variable-viscosity diffusion of the MAC velocity (issue 6; the paper's flow is
 // inviscid), backward Euler in time:
 //   rho_f u_f - dt [div(2 mu D(u))]_f = rho_f u*_f,   D(u) = (grad u + grad u^T) / 2,
+// or Crank-Nicolson: rho_f u_f - dt/2 [div(2 mu D(u))]_f = rho_f u*_f + dt/2 [div(2 mu D(u*))]_f,
+// whose right-hand side is 2 rho_f u* - A u* for the operator A = rho - dt/2 div(2 mu D),
 // one coupled symmetric positive definite system for all components, solved by a PETSc KSP
 // with the options prefix "viscous_". Scenes whose viscosities are all zero never build it.
 #pragma once
@@ -34,7 +36,8 @@ class ViscousDiffusion {
   // shear stresses on cell edges take the mean of the cells around the edge, the normal
   // stresses in cell centres the cell's own. Throws StepFailure when the solver diverges.
   ViscousSolveStats diffuse(double dt, Vec face_density, Vec chi,
-                            const std::vector<double>& region_viscosity, Vec face_velocity);
+                            const std::vector<double>& region_viscosity, Vec face_velocity,
+                            bool crank_nicolson = false);
 
   KSP ksp() const { return ksp_; }
 
