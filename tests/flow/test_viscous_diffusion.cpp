@@ -1,7 +1,8 @@
 // Viscous diffusion (flow/viscous_diffusion): one backward-Euler step of
 //   rho u - dt div(2 mu D(u)) = rho u*
 // against exact answers. A divergence-free box mode with free-slip walls is an eigenvector
-// of the discrete operator (2D and 3D), so it decays by exactly 1 / (1 + dt nu lambda_h);
+// of the discrete operator (2D and 3D), so it decays by exactly 1 / (1 + dt nu lambda_h)
+// (Crank-Nicolson: (1 - dt nu lambda_h / 2) / (1 + dt nu lambda_h / 2));
 // with no-slip walls the operator matches mu times the Laplacian to second order; a rigid
 // rotation (D(u) = 0) feels no stress across a viscosity jump of 100 (2D and 3D); the matrix
 // is symmetric. Same answers on any rank count.
@@ -97,7 +98,7 @@ std::array<WallSlip, 6> all_walls(WallSlip slip) { return {slip, slip, slip, sli
 // a + b + c = 0 (2D: a = 1, b = -1, no z factor) is divergence-free, zero normal velocity and
 // zero tangential shear on the walls of the unit box, and its MAC samples are an
 // eigenvector of the discrete operator with lambda_h = dim (4 / h^2) sin^2(pi h / 2).
-void check_free_slip_mode(int dim, int cells) {
+void check_free_slip_mode(int dim, int cells, bool crank_nicolson = false) {
   ViscousCase s("-dim " + std::to_string(dim) + " -grid_cells " + std::to_string(cells));
   const double rho = 2.0, mu = 0.5, dt = 0.01, h = s.grid.h();
   const double amplitude[3] = {1.0, dim == 2 ? -1.0 : 1.0, dim == 2 ? 0.0 : -2.0};
@@ -110,15 +111,19 @@ void check_free_slip_mode(int dim, int cells) {
   s.set_velocity(mode);
   s.set_density(rho);
   ViscousDiffusion viscous(s.grid, all_walls(WallSlip::free_slip));
-  const ViscousSolveStats stats = viscous.diffuse(dt, s.density, s.chi, {mu}, s.velocity);
+  const ViscousSolveStats stats =
+      viscous.diffuse(dt, s.density, s.chi, {mu}, s.velocity, crank_nicolson);
   const double lambda = dim * 4.0 / (h * h) * std::pow(std::sin(M_PI * h / 2.0), 2);
-  const double factor = 1.0 / (1.0 + dt * mu / rho * lambda);
+  const double rate = dt * mu / rho * lambda;
+  const double factor =
+      crank_nicolson ? (1.0 - 0.5 * rate) / (1.0 + 0.5 * rate) : 1.0 / (1.0 + rate);
   const double error = s.worst_difference(
       [&](int c, const std::array<double, 3>& x) { return factor * mode(c, x); });
   if (testing::rank() == 0)
-    std::printf("free-slip box mode %dD %d cells, %d ranks: decay %.6f (exact %.6f), worst "
+    std::printf("free-slip box mode %dD %d cells, %s, %d ranks: decay %.6f (exact %.6f), worst "
                 "face error %.2e, %d CG iterations\n",
-                dim, cells, testing::size(), factor, std::exp(-dt * mu / rho * dim * M_PI * M_PI),
+                dim, cells, crank_nicolson ? "Crank-Nicolson" : "backward Euler", testing::size(),
+                factor, std::exp(-dt * mu / rho * dim * M_PI * M_PI),
                 error, static_cast<int>(stats.iterations));
   EXPECT_LT(error, 1e-8);  // the solver's tolerance: the mode is exact for the scheme
 }
@@ -126,6 +131,14 @@ void check_free_slip_mode(int dim, int cells) {
 TEST(ViscousDiffusion, FreeSlipBoxModeDecaysByItsDiscreteFactor2D) { check_free_slip_mode(2, 32); }
 
 TEST(ViscousDiffusion, FreeSlipBoxModeDecaysByItsDiscreteFactor3D) { check_free_slip_mode(3, 16); }
+
+TEST(ViscousDiffusion, CrankNicolsonDecaysTheBoxModeByItsDiscreteFactor2D) {
+  check_free_slip_mode(2, 32, true);
+}
+
+TEST(ViscousDiffusion, CrankNicolsonDecaysTheBoxModeByItsDiscreteFactor3D) {
+  check_free_slip_mode(3, 16, true);
+}
 
 // With no-slip walls: u = curl psi, psi = sin^2(pi x) sin^2(pi y) (zero velocity on every
 // wall), taken from psi at the cell corners so that it is discretely divergence-free. Over a
