@@ -101,116 +101,24 @@ const char kUsage[] =
     "              -case_options \"OPTIONS\" appended to every run's (-max_dt 1.1e-3 ...)\n"
     "              -output_dir DIR [output/bench_capillary_wave]  -table 0|1\n";
 
-int rising_bubble(int argc, char** argv) {
-  mlsls::bench::RisingBubbleBenchOptions options;
+// A case's options parsed from its own arguments, then the case run: a usage error returns
+// 2, a failure inside the case stops every rank (3).
+template <typename Options>
+int run_case(const char* name, int argc, char** argv,
+             bool (*parse)(int, const char* const*, Options&, std::string&),
+             int (*run)(const Options&, std::FILE*)) {
+  Options options;
   std::string error;
-  if (!mlsls::bench::parse_rising_bubble_bench_args(argc, argv, options, error)) {
-    PetscFPrintf(PETSC_COMM_WORLD, stderr, "mlsls-bench rising_bubble: %s\n%s", error.c_str(),
-                 kUsage);
+  if (!parse(argc, argv, options, error)) {
+    PetscFPrintf(PETSC_COMM_WORLD, stderr, "mlsls-bench %s: %s\n%s", name, error.c_str(), kUsage);
     return 2;
   }
   try {
-    return mlsls::bench::run_rising_bubble_bench(options, stdout);
+    return run(options, stdout);
   } catch (const std::exception& e) {
     int rank = 0;
     MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-    std::fprintf(stderr, "mlsls-bench rising_bubble: error on rank %d: %s\n", rank, e.what());
-    std::fflush(stderr);
-    MPI_Abort(PETSC_COMM_WORLD, 3);
-  }
-  return 3;
-}
-
-int foam(int argc, char** argv) {
-  mlsls::bench::FoamBenchOptions options;
-  std::string error;
-  if (!mlsls::bench::parse_foam_bench_args(argc, argv, options, error)) {
-    PetscFPrintf(PETSC_COMM_WORLD, stderr, "mlsls-bench foam: %s\n%s", error.c_str(), kUsage);
-    return 2;
-  }
-  try {
-    return mlsls::bench::run_foam_bench(options, stdout);
-  } catch (const std::exception& e) {
-    int rank = 0;
-    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-    std::fprintf(stderr, "mlsls-bench foam: error on rank %d: %s\n", rank, e.what());
-    std::fflush(stderr);
-    MPI_Abort(PETSC_COMM_WORLD, 3);
-  }
-  return 3;
-}
-
-int capillary_wave(int argc, char** argv) {
-  mlsls::bench::CapillaryWaveBenchOptions options;
-  std::string error;
-  if (!mlsls::bench::parse_capillary_wave_bench_args(argc, argv, options, error)) {
-    PetscFPrintf(PETSC_COMM_WORLD, stderr, "mlsls-bench capillary_wave: %s\n%s", error.c_str(),
-                 kUsage);
-    return 2;
-  }
-  try {
-    return mlsls::bench::run_capillary_wave_bench(options, stdout);
-  } catch (const std::exception& e) {
-    int rank = 0;
-    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-    std::fprintf(stderr, "mlsls-bench capillary_wave: error on rank %d: %s\n", rank, e.what());
-    std::fflush(stderr);
-    MPI_Abort(PETSC_COMM_WORLD, 3);
-  }
-  return 3;
-}
-
-int tracking(int argc, char** argv) {
-  mlsls::bench::TrackingBenchOptions options;
-  std::string error;
-  if (!mlsls::bench::parse_tracking_bench_args(argc, argv, options, error)) {
-    PetscFPrintf(PETSC_COMM_WORLD, stderr, "mlsls-bench tracking: %s\n%s", error.c_str(), kUsage);
-    return 2;
-  }
-  try {
-    return mlsls::bench::run_tracking_bench(options, stdout);
-  } catch (const std::exception& e) {
-    int rank = 0;
-    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-    std::fprintf(stderr, "mlsls-bench tracking: error on rank %d: %s\n", rank, e.what());
-    std::fflush(stderr);
-    MPI_Abort(PETSC_COMM_WORLD, 3);
-  }
-  return 3;
-}
-
-int pressure(int argc, char** argv) {
-  mlsls::bench::PressureBenchOptions options;
-  std::string error;
-  if (!mlsls::bench::parse_pressure_bench_args(argc, argv, options, error)) {
-    PetscFPrintf(PETSC_COMM_WORLD, stderr, "mlsls-bench pressure: %s\n%s", error.c_str(), kUsage);
-    return 2;
-  }
-  try {
-    return mlsls::bench::run_pressure_bench(options, stdout);
-  } catch (const std::exception& e) {
-    int rank = 0;
-    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-    std::fprintf(stderr, "mlsls-bench pressure: error on rank %d: %s\n", rank, e.what());
-    std::fflush(stderr);
-    MPI_Abort(PETSC_COMM_WORLD, 3);
-  }
-  return 3;
-}
-
-int advect(int argc, char** argv) {
-  mlsls::bench::AdvectBenchOptions options;
-  std::string error;
-  if (!mlsls::bench::parse_advect_bench_args(argc, argv, options, error)) {
-    PetscFPrintf(PETSC_COMM_WORLD, stderr, "mlsls-bench advect: %s\n%s", error.c_str(), kUsage);
-    return 2;
-  }
-  try {
-    return mlsls::bench::run_advect_bench(options, stdout);
-  } catch (const std::exception& e) {
-    int rank = 0;
-    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-    std::fprintf(stderr, "mlsls-bench advect: error on rank %d: %s\n", rank, e.what());
+    std::fprintf(stderr, "mlsls-bench %s: error on rank %d: %s\n", name, rank, e.what());
     std::fflush(stderr);
     MPI_Abort(PETSC_COMM_WORLD, 3);
   }
@@ -243,17 +151,25 @@ int main(int argc, char** argv) {
   if (which == "curvature") {
     status = curvature(argc - 2, argv + 2);
   } else if (which == "pressure") {
-    status = pressure(argc - 2, argv + 2);
+    status = run_case("pressure", argc - 2, argv + 2, mlsls::bench::parse_pressure_bench_args,
+                      mlsls::bench::run_pressure_bench);
   } else if (which == "advect") {
-    status = advect(argc - 2, argv + 2);
+    status = run_case("advect", argc - 2, argv + 2, mlsls::bench::parse_advect_bench_args,
+                      mlsls::bench::run_advect_bench);
   } else if (which == "tracking") {
-    status = tracking(argc - 2, argv + 2);
+    status = run_case("tracking", argc - 2, argv + 2, mlsls::bench::parse_tracking_bench_args,
+                      mlsls::bench::run_tracking_bench);
   } else if (which == "rising_bubble") {
-    status = rising_bubble(argc - 2, argv + 2);
+    status =
+        run_case("rising_bubble", argc - 2, argv + 2, mlsls::bench::parse_rising_bubble_bench_args,
+                 mlsls::bench::run_rising_bubble_bench);
   } else if (which == "foam") {
-    status = foam(argc - 2, argv + 2);
+    status = run_case("foam", argc - 2, argv + 2, mlsls::bench::parse_foam_bench_args,
+                      mlsls::bench::run_foam_bench);
   } else if (which == "capillary_wave") {
-    status = capillary_wave(argc - 2, argv + 2);
+    status = run_case("capillary_wave", argc - 2, argv + 2,
+                      mlsls::bench::parse_capillary_wave_bench_args,
+                      mlsls::bench::run_capillary_wave_bench);
   } else {
     std::fprintf(stderr, "mlsls-bench: unknown case '%s'\n%s", which.c_str(), kUsage);
   }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "bench_json.hpp"
 #include "bench_options.hpp"
 #include "mlsls/app/simulation.hpp"
 #include "mlsls/core/error.hpp"
@@ -25,13 +26,6 @@ double basilisk_rms(long points) {
   if (points == 16) return 0.024;
   if (points == 32) return 0.0069;
   return NAN;
-}
-
-std::string number(double value) {
-  if (!std::isfinite(value)) return "null";
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6e", value);
-  return text;
 }
 
 struct Result {
@@ -80,16 +74,10 @@ Result run_case(long points, const CapillaryWaveBenchOptions& options, int ranks
   std::ostringstream line;
   line << "{\"case\":\"capillary_wave_viscous\",\"points_per_wavelength\":" << points
        << ",\"cells\":[" << 2 * points << "," << 2 * points << "],\"ranks\":" << ranks
-       << ",\"steps\":" << r.steps << ",\"end_time\":" << number(simulation.time())
-       << ",\"rms_error\":" << number(r.rms)
-       << ",\"basilisk_rms_error\":" << number(basilisk_rms(points))
-       << ",\"s_per_step\":{\"advect_particles\":" << number(seconds.advect_particles / steps)
-       << ",\"particles_to_grid\":" << number(seconds.particles_to_grid / steps)
-       << ",\"grid_to_particles\":" << number(seconds.grid_to_particles / steps)
-       << ",\"advect_velocity\":" << number(seconds.advect_velocity / steps)
-       << ",\"viscosity\":" << number(seconds.viscosity / steps)
-       << ",\"projection\":" << number(seconds.projection / steps)
-       << ",\"step\":" << number(r.s_per_step) << "},\"wall_s\":" << number(r.wall) << "}\n";
+       << ",\"steps\":" << r.steps << ",\"end_time\":" << json_number(simulation.time())
+       << ",\"rms_error\":" << json_number(r.rms)
+       << ",\"basilisk_rms_error\":" << json_number(basilisk_rms(points)) << ","
+       << stage_seconds_json(seconds, steps) << ",\"wall_s\":" << json_number(r.wall) << "}\n";
   emit(out, line.str());
   return r;
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "bench_json.hpp"
 #include "bench_options.hpp"
 #include "mlsls/app/foam_equilibria.hpp"
 #include "mlsls/core/error.hpp"
@@ -14,13 +15,6 @@
 
 namespace mlsls::bench {
 namespace {
-
-std::string number(double value) {
-  if (!std::isfinite(value)) return "null";
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6e", value);
-  return text;
-}
 
 struct Result {
   std::string which;
@@ -70,23 +64,23 @@ Result run_case(const std::string& which, long n, const FoamBenchOptions& option
                                              : r.kappa[2] / r.kappa[0];
   }
   std::ostringstream line;
-  line << "{\"case\":\"foam_" << which << "\",\"h\":" << number(foam.h) << ",\"cells\":" << n
-       << ",\"ranks\":" << ranks << ",\"steps\":" << r.steps
-       << ",\"dim\":" << options.dim << ",\"junctions\":"
+  line << "{\"case\":\"foam_" << which << "\",\"h\":" << json_number(foam.h) << ",\"cells\":" << n
+       << ",\"ranks\":" << ranks << ",\"steps\":" << r.steps << ",\"dim\":" << options.dim
+       << ",\"junctions\":"
        << (three_d ? foam.borders.entries().size() : foam.junctions.entries().size())
        << ",\"samples\":" << (three_d ? foam.borders.snapshots() : foam.junctions.samples())
-       << ",\"worst_angle_error\":" << number(r.angle_error) << ",\"angles\":[";
+       << ",\"worst_angle_error\":" << json_number(r.angle_error) << ",\"angles\":[";
   std::vector<double> angles;  // each junction's (3D: border's) mean angles
   for (const JunctionAverage::Entry& e : foam.junctions.entries())
     for (int k = 0; k < 3; ++k) angles.push_back(e.mean_angle(k));
   for (const auto& [regions, e] : foam.borders.entries())
     for (int k = 0; k < 3; ++k) angles.push_back(e.mean_angle(k));
-  for (size_t a = 0; a < angles.size(); ++a) line << (a ? "," : "") << number(angles[a]);
-  line << "],\"kappa\":[" << number(r.kappa[0]) << "," << number(r.kappa[1]) << ","
-       << number(r.kappa[2]) << "],\"wall_error\":" << number(r.wall_error)
-       << ",\"volume_drift\":" << number(r.volume_drift)
-       << ",\"s_per_step\":" << number(r.seconds / std::max<long>(1, r.steps))
-       << ",\"wall_s\":" << number(r.seconds) << "}\n";
+  for (size_t a = 0; a < angles.size(); ++a) line << (a ? "," : "") << json_number(angles[a]);
+  line << "],\"kappa\":[" << json_number(r.kappa[0]) << "," << json_number(r.kappa[1]) << ","
+       << json_number(r.kappa[2]) << "],\"wall_error\":" << json_number(r.wall_error)
+       << ",\"volume_drift\":" << json_number(r.volume_drift)
+       << ",\"s_per_step\":" << json_number(r.seconds / std::max<long>(1, r.steps))
+       << ",\"wall_s\":" << json_number(r.seconds) << "}\n";
   emit(out, line.str());
   return r;
 }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "bench_json.hpp"
 #include "bench_options.hpp"
 #include "mlsls/app/simulation.hpp"
 #include "mlsls/core/error.hpp"
@@ -38,13 +39,6 @@ struct Result {
   double volume_drift = 0;
   double s_per_step = 0, wall = 0;
 };
-
-std::string number(double value) {
-  if (!std::isfinite(value)) return "null";
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6e", value);
-  return text;
-}
 
 double relative(double value, double reference) { return value / reference - 1.0; }
 
@@ -89,27 +83,22 @@ Result run_case(long which, long n, const RisingBubbleBenchOptions& options, int
   r.s_per_step = seconds.step / steps;
   r.wall = MPI_Wtime() - wall_start;
   std::ostringstream line;
-  line << "{\"case\":\"rising_bubble_" << which << "\",\"h\":" << number(r.h)
-       << ",\"cells\":[" << n << "," << 2 * n << "],\"ranks\":" << ranks
-       << ",\"steps\":" << r.steps << ",\"end_time\":" << number(simulation.time())
-       << ",\"c_min\":" << number(r.c_min) << ",\"t_c_min\":" << number(r.t_c_min)
-       << ",\"c_min_error\":" << number(relative(r.c_min, ref.c_min))
-       << ",\"v_max\":" << number(r.v_max) << ",\"t_v_max\":" << number(r.t_v_max)
-       << ",\"v_max_error\":" << number(relative(r.v_max, ref.v_max))
-       << ",\"t_v_max_error\":" << number(r.t_v_max - ref.t_v_max)
-       << ",\"y_end\":" << number(r.y_end)
-       << ",\"y_end_error\":" << number(relative(r.y_end, ref.y_end))
-       << ",\"gas_volume_drift\":" << number(r.volume_drift)
-       << ",\"reference\":{\"c_min\":" << number(ref.c_min) << ",\"t_c_min\":"
-       << number(ref.t_c_min) << ",\"v_max\":" << number(ref.v_max)
-       << ",\"t_v_max\":" << number(ref.t_v_max) << ",\"y_end\":" << number(ref.y_end)
-       << "},\"s_per_step\":{\"advect_particles\":" << number(seconds.advect_particles / steps)
-       << ",\"particles_to_grid\":" << number(seconds.particles_to_grid / steps)
-       << ",\"grid_to_particles\":" << number(seconds.grid_to_particles / steps)
-       << ",\"advect_velocity\":" << number(seconds.advect_velocity / steps)
-       << ",\"viscosity\":" << number(seconds.viscosity / steps)
-       << ",\"projection\":" << number(seconds.projection / steps)
-       << ",\"step\":" << number(r.s_per_step) << "},\"wall_s\":" << number(r.wall) << "}\n";
+  line << "{\"case\":\"rising_bubble_" << which << "\",\"h\":" << json_number(r.h) << ",\"cells\":["
+       << n << "," << 2 * n << "],\"ranks\":" << ranks << ",\"steps\":" << r.steps
+       << ",\"end_time\":" << json_number(simulation.time())
+       << ",\"c_min\":" << json_number(r.c_min) << ",\"t_c_min\":" << json_number(r.t_c_min)
+       << ",\"c_min_error\":" << json_number(relative(r.c_min, ref.c_min))
+       << ",\"v_max\":" << json_number(r.v_max) << ",\"t_v_max\":" << json_number(r.t_v_max)
+       << ",\"v_max_error\":" << json_number(relative(r.v_max, ref.v_max))
+       << ",\"t_v_max_error\":" << json_number(r.t_v_max - ref.t_v_max)
+       << ",\"y_end\":" << json_number(r.y_end)
+       << ",\"y_end_error\":" << json_number(relative(r.y_end, ref.y_end))
+       << ",\"gas_volume_drift\":" << json_number(r.volume_drift)
+       << ",\"reference\":{\"c_min\":" << json_number(ref.c_min)
+       << ",\"t_c_min\":" << json_number(ref.t_c_min) << ",\"v_max\":" << json_number(ref.v_max)
+       << ",\"t_v_max\":" << json_number(ref.t_v_max) << ",\"y_end\":" << json_number(ref.y_end)
+       << "}," << stage_seconds_json(seconds, steps) << ",\"wall_s\":" << json_number(r.wall)
+       << "}\n";
   emit(out, line.str());
   return r;
 }
@@ -161,13 +150,13 @@ int run_rising_bubble_bench(const RisingBubbleBenchOptions& options, std::FILE* 
     for (size_t k = 1; k < runs.size(); ++k) {
       const Result &a = runs[k - 1], &b = runs[k];
       auto ratio = [](double coarse, double fine) { return std::fabs(coarse / fine); };
-      line << (k > 1 ? "," : "") << "{\"h\":" << number(a.h) << ",\"h_fine\":" << number(b.h)
-           << ",\"c_min_ratio\":"
-           << number(ratio(relative(a.c_min, ref.c_min), relative(b.c_min, ref.c_min)))
+      line << (k > 1 ? "," : "") << "{\"h\":" << json_number(a.h)
+           << ",\"h_fine\":" << json_number(b.h) << ",\"c_min_ratio\":"
+           << json_number(ratio(relative(a.c_min, ref.c_min), relative(b.c_min, ref.c_min)))
            << ",\"v_max_ratio\":"
-           << number(ratio(relative(a.v_max, ref.v_max), relative(b.v_max, ref.v_max)))
+           << json_number(ratio(relative(a.v_max, ref.v_max), relative(b.v_max, ref.v_max)))
            << ",\"y_end_ratio\":"
-           << number(ratio(relative(a.y_end, ref.y_end), relative(b.y_end, ref.y_end))) << "}";
+           << json_number(ratio(relative(a.y_end, ref.y_end), relative(b.y_end, ref.y_end))) << "}";
     }
     line << "]}\n";
     emit(out, line.str());
