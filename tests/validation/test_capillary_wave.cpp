@@ -27,6 +27,13 @@
 namespace mlsls {
 namespace {
 
+// The wave's liquid layer (-1 if none).
+long liquid_region(const Simulation& simulation) {
+  for (const Region& r : simulation.regions().rows())
+    if (r.phase == Phase::liquid) return r.id;
+  return -1;
+}
+
 TEST(CapillaryWave, InviscidWaveGainsNoEnergy2D) {
   const double a0 = 0.01, k = 2.0 * M_PI, gamma = 1.0, width = 2.0;
   const double omega = std::sqrt(gamma * k * k * k / 2.0);
@@ -36,9 +43,7 @@ TEST(CapillaryWave, InviscidWaveGainsNoEnergy2D) {
       testing::scratch_directory("capillary_wave"));
   Simulation simulation(PETSC_COMM_WORLD, p);
   simulation.initialize();
-  long liquid = -1;
-  for (const Region& r : simulation.regions().rows())
-    if (r.phase == Phase::liquid) liquid = r.id;
+  const long liquid = liquid_region(simulation);
   ASSERT_GE(liquid, 0);
   const double oscillation = gamma * width * (a0 * k) * (a0 * k) / 4.0;
   const double initial = simulation.energy().total();
@@ -110,9 +115,7 @@ TEST(CapillaryWave, ViscousWaveFollowsProsperettisSolutionWithinBasilisksError2D
                               p.liquid_density, p.gas_density};
     Simulation simulation(PETSC_COMM_WORLD, p);
     simulation.initialize();
-    long liquid = -1;
-    for (const Region& r : simulation.regions().rows())
-      if (r.phase == Phase::liquid) liquid = r.id;
+    const long liquid = liquid_region(simulation);
     ASSERT_GE(liquid, 0);
     double squared_error = 0.0;
     long samples = 0;
