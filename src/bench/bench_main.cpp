@@ -80,6 +80,7 @@ const char kUsage[] =
     "              each stage; then per case the ratios error(h) / error(h/2). Any ranks.\n"
     "              -cases LIST [1,2]  -resolutions LIST (n, h = 1/n) [40,80,160]\n"
     "              -end_time T [3]  -inputs DIR [inputs/validation]\n"
+    "              -case_options \"OPTIONS\" appended to every run's\n"
     "              -output_dir DIR [output/bench_rising_bubble]  -table 0|1\n"
     "  foam        Soap-film equilibria (VALIDATION.md): the default scene's Plateau\n"
     "              junctions (collided inviscid to t = 1 s, settled with a viscosity) and\n"

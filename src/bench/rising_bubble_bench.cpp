@@ -49,7 +49,7 @@ Result run_case(long which, long n, const RisingBubbleBenchOptions& options, int
   o << "-options_file " << options.inputs << "/rising_bubble_case" << which << ".opts"
     << " -grid_cells " << n << "," << 2 * n << " -end_time " << options.end_time
     << " -bubble_csv 0 -output_every 0 -output_dir " << options.output_dir << "/case" << which
-    << "_" << n;
+    << "_" << n << " " << options.case_options;
   Parameters p;
   {
     ScopedOptions scope(o.str());
@@ -115,6 +115,8 @@ bool parse_rising_bubble_bench_args(int argc, const char* const* argv,
     } else if (key == "resolutions") {
       ok = parse_list(value, options.resolutions);
       for (long n : options.resolutions) ok &= n >= 8;
+    } else if (key == "case_options") {
+      options.case_options = value;
     } else if (key == "end_time") {
       ok = parse_value(value, options.end_time) && options.end_time > 0;
     } else {

@@ -18,6 +18,7 @@ struct RisingBubbleBenchOptions {
   double end_time = 3.0;                          // s
   std::string inputs = "inputs/validation";
   std::string output_dir = "output/bench_rising_bubble";
+  std::string case_options;  // appended to every run's options (-viscosity_crank_nicolson ...)
   bool table = true;
 };
 
