@@ -73,6 +73,9 @@ target_compile_definitions(test_rising_bubble PRIVATE MLSLS_SOURCE_DIR="${CMAKE_
 # Soap-film equilibria: the default scene's Plateau junctions (inputs/four_bubbles_2d.opts)
 # and the double bubbles (inputs/validation/double_bubble_2d.opts), each run to t = 3 s at
 # 128^2: about 8 minutes on 1 rank here, so the timeout is raised from 10 to 30 minutes.
+# The four bubbles with water's tension and air's viscosity run inputs/four_bubbles_2d.opts.
+mlsls_add_mpi_test(test_foam_collision SOURCES validation/test_foam_collision.cpp)
+target_compile_definitions(test_foam_collision PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 mlsls_add_mpi_test(test_foam SOURCES validation/test_foam.cpp RANKS 1 2)
 target_compile_definitions(test_foam PRIVATE MLSLS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_tests_properties(test_foam.np1 test_foam.np2 PROPERTIES TIMEOUT 1800)
