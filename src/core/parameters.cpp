@@ -158,6 +158,17 @@ void check_numeric_values() {
   }
 }
 
+// A PETSc boolean option read into a bool of Parameters (PetscOptionsBool takes a PetscBool);
+// called between PetscOptionsBegin and PetscOptionsEnd, with their PetscOptionsObject.
+PetscErrorCode bool_option(PetscOptionItems* PetscOptionsObject, const char* name, const char* help,
+                           bool& value) {
+  PetscFunctionBeginUser;
+  PetscBool flag = value ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(PetscOptionsBool(name, help, nullptr, flag, &flag, nullptr));
+  value = flag == PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
 // The options block: PETSc's macros return error codes, so it is a PetscErrorCode function;
 // range checks come after it, in read_parameters.
 PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output_dir_option,
@@ -234,14 +245,10 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
                              nullptr, p.liquid_viscosity, &p.liquid_viscosity, nullptr));
   PetscCall(PetscOptionsReal("-gas_viscosity", "Dynamic viscosity of gas regions (Pa s)", nullptr,
                              p.gas_viscosity, &p.gas_viscosity, nullptr));
-  {
-    PetscBool cn = p.viscosity_crank_nicolson ? PETSC_TRUE : PETSC_FALSE;
-    PetscCall(PetscOptionsBool("-viscosity_crank_nicolson",
-                               "Viscous diffusion by Crank-Nicolson (second order in time) instead "
-                               "of backward Euler; stiff modes (nu dt / h^2 >> 1) ring",
-                               nullptr, cn, &cn, nullptr));
-    p.viscosity_crank_nicolson = cn == PETSC_TRUE;
-  }
+  PetscCall(bool_option(PetscOptionsObject, "-viscosity_crank_nicolson",
+                        "Viscous diffusion by Crank-Nicolson (second order in time) instead "
+                        "of backward Euler; stiff modes (nu dt / h^2 >> 1) ring",
+                        p.viscosity_crank_nicolson));
   {
     char text[256] = "";
     PetscBool set = PETSC_FALSE;
@@ -252,14 +259,10 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
         nullptr, "noslip", text, sizeof(text), &set));
     if (set) wall_slip_option = text;
   }
-  {
-    PetscBool csv = p.bubble_csv ? PETSC_TRUE : PETSC_FALSE;
-    PetscCall(PetscOptionsBool("-bubble_csv",
-                               "Write bubble.csv every step: the gas regions as one body (volume, "
-                               "centroid, rise velocity, surface, circularity), with -flow",
-                               nullptr, csv, &csv, nullptr));
-    p.bubble_csv = csv == PETSC_TRUE;
-  }
+  PetscCall(bool_option(PetscOptionsObject, "-bubble_csv",
+                        "Write bubble.csv every step: the gas regions as one body (volume, "
+                        "centroid, rise velocity, surface, circularity), with -flow",
+                        p.bubble_csv));
   {
     PetscInt index = static_cast<PetscInt>(p.prescribed_velocity);
     PetscCall(PetscOptionsEList("-prescribed_velocity",
@@ -312,29 +315,23 @@ PetscErrorCode process_options(MPI_Comm comm, Parameters& p, std::string& output
                                 "stencil's bounds, or revert to semi-Lagrangian there",
                                 nullptr, kLimiterNames, 3, kLimiterNames[p.velocity_limiter],
                                 &p.velocity_limiter, nullptr));
-    PetscBool extension = p.velocity_extension ? PETSC_TRUE : PETSC_FALSE;
-    PetscCall(PetscOptionsBool("-velocity_extension",
-                               "Inviscid scenes, gas at most 1/10 of the liquid's density: "
-                               "advect each phase's velocity by itself and "
-                               "extend the liquid's over the gas faces next to it after the "
-                               "projection (0: one field for all phases)",
-                               nullptr, extension, &extension, nullptr));
-    p.velocity_extension = extension == PETSC_TRUE;
-    PetscBool whole = p.velocity_extension_whole ? PETSC_TRUE : PETSC_FALSE;
-    PetscCall(PetscOptionsBool("-velocity_extension_whole",
-                               "With -velocity_extension: the gas faces next to the liquid take "
-                               "the whole of its extrapolation, tangential part too, as before "
-                               "2026-12-23 (0: its normal part; the particles read the whole)",
-                               nullptr, whole, &whole, nullptr));
-    p.velocity_extension_whole = whole == PETSC_TRUE;
-    PetscBool unbiased = p.curvature_remove_fit_bias ? PETSC_TRUE : PETSC_FALSE;
-    PetscCall(PetscOptionsBool("-curvature_remove_fit_bias",
-                               "Remove the quadratic MLS fit's own curvature bias from the "
-                               "surface-tension curvature: kappa_fit = kappa + b r^2 (kappa^3 + "
-                               "kappa_ss / 3) on 2D liquid-gas faces, kappa (1 + b (kappa r / "
-                               "(dim - 1))^2) elsewhere (0: the fit as read)",
-                               nullptr, unbiased, &unbiased, nullptr));
-    p.curvature_remove_fit_bias = unbiased == PETSC_TRUE;
+    PetscCall(bool_option(PetscOptionsObject, "-velocity_extension",
+                          "Inviscid scenes, gas at most 1/10 of the liquid's density: "
+                          "advect each phase's velocity by itself and "
+                          "extend the liquid's over the gas faces next to it after the "
+                          "projection (0: one field for all phases)",
+                          p.velocity_extension));
+    PetscCall(bool_option(PetscOptionsObject, "-velocity_extension_whole",
+                          "With -velocity_extension: the gas faces next to the liquid take "
+                          "the whole of its extrapolation, tangential part too, as before "
+                          "2026-12-23 (0: its normal part; the particles read the whole)",
+                          p.velocity_extension_whole));
+    PetscCall(bool_option(PetscOptionsObject, "-curvature_remove_fit_bias",
+                          "Remove the quadratic MLS fit's own curvature bias from the "
+                          "surface-tension curvature: kappa_fit = kappa + b r^2 (kappa^3 + "
+                          "kappa_ss / 3) on 2D liquid-gas faces, kappa (1 + b (kappa r / "
+                          "(dim - 1))^2) elsewhere (0: the fit as read)",
+                          p.curvature_remove_fit_bias));
   }
   PetscCall(PetscOptionsReal(
       "-vortex_period",
