@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <Eigen/Dense>
+
 #include "mlsls/app/foam_equilibria.hpp"
 #include "mlsls/levelset/film_geometry_3d.hpp"
 #include "support/test_support.hpp"
@@ -101,6 +103,102 @@ TEST(FilmGeometry, ReadsTheExactDoubleBubble3D) {
   }
 }
 
+// The symmetric four-bubble cluster of inputs/four_bubbles_3d.opts at rest in free space,
+// centred in [0,1]^3 on an n^3 grid: bubble i is the cone of points nearer its direction d_i
+// (the scene's tetrahedron) than the others', cut by a sphere of radius R about a d_i. The
+// six films between bubbles are flat (the planes bisecting d_i and d_j; equal pressures),
+// meeting in threes at 120 degrees along the four inner borders (the rays along -d_l); a
+// sphere meets its flat films at 120 degrees where its centre lies R / 2 from their planes:
+// a = R / (2 sqrt(2/3)). R 0.172 gives the scene's volume, 4/3 pi 0.15^3 (C R^3 with C =
+// 2.778 by Monte Carlo). Particles about every h/4 on each film.
+InterfaceSnapshot3D exact_four_bubbles_3d(double radius, PetscInt n) {
+  InterfaceSnapshot3D s;
+  s.h = 1.0 / n;
+  s.cells = {n, n, n};
+  const double q = 1.0 / std::sqrt(3.0);
+  const std::array<Eigen::Vector3d, 4> d = {Eigen::Vector3d(q, q, q), Eigen::Vector3d(q, -q, -q),
+                                            Eigen::Vector3d(-q, q, -q), Eigen::Vector3d(-q, -q, q)};
+  const Eigen::Vector3d o(0.5, 0.5, 0.5);
+  const double a = radius / (2 * std::sqrt(2.0 / 3.0));
+  auto nearest = [&](const Eigen::Vector3d& x) {  // the direction x - o lies nearest
+    int best = 0;
+    for (int i = 1; i < 4; ++i)
+      if ((x - o).dot(d[i]) > (x - o).dot(d[best])) best = i;
+    return best;
+  };
+  auto region_at = [&](const Eigen::Vector3d& x) {
+    const int i = nearest(x);
+    return (x - o - a * d[i]).norm() < radius ? i + 1 : 0;
+  };
+  for (PetscInt k = 0; k < n; ++k)
+    for (PetscInt j = 0; j < n; ++j)
+      for (PetscInt i = 0; i < n; ++i)
+        s.chi.push_back(
+            region_at(Eigen::Vector3d((i + 0.5) * s.h, (j + 0.5) * s.h, (k + 0.5) * s.h)));
+  auto add = [&](const Eigen::Vector3d& x, int r1, int r2) {
+    for (int r : {r1, r2}) {
+      s.point.push_back({x[0], x[1], x[2]});
+      s.region.push_back(r);
+    }
+  };
+  const double step = s.h / 4;
+  // Outer caps: a Fibonacci lattice on each sphere, the part in the bubble's cone.
+  const int count = static_cast<int>(std::ceil(4 * M_PI * radius * radius / (step * step)));
+  for (int i = 0; i < 4; ++i)
+    for (int m = 0; m < count; ++m) {
+      const double z = 1 - (2 * m + 1.0) / count, rho = std::sqrt(1 - z * z);
+      const double phi = m * M_PI * (3 - std::sqrt(5.0));
+      const Eigen::Vector3d x =
+          o + a * d[i] + radius * Eigen::Vector3d(rho * std::cos(phi), rho * std::sin(phi), z);
+      if (nearest(x) == i) add(x, 0, i + 1);
+    }
+  // Flat films: a square lattice on each bisecting plane, inside both bubbles' spheres and
+  // nearer d_i and d_j than the other two.
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) {
+      const Eigen::Vector3d m = (d[j] - d[i]).normalized();
+      const Eigen::Vector3d e1 = m.unitOrthogonal(), e2 = m.cross(e1);
+      const int half = static_cast<int>(std::ceil((a + radius) / step));
+      for (int u = -half; u <= half; ++u)
+        for (int v = -half; v <= half; ++v) {
+          const Eigen::Vector3d x = o + (u + 0.5) * step * e1 + (v + 0.5) * step * e2;
+          if ((x - o - a * d[i]).norm() >= radius) continue;
+          bool nearer = true;
+          for (int k = 0; k < 4; ++k)
+            if (k != i && k != j) nearer = nearer && (x - o).dot(d[i]) > (x - o).dot(d[k]);
+          if (nearer) add(x, i + 1, j + 1);
+        }
+    }
+  return s;
+}
+
+// The measurement's own error on the cluster the runs settle to, against the 2% bar: below
+// half of it at the CI grid (32^3, the bubbles 4.8 cells in radius: 0.80% measured) and a
+// fifth at 48^3 (0.16%), where the bar is met. On a double bubble of that radius at 32^3
+// the caps' fits reach round to the rim's far side (one angle reads 115.7 degrees), so the
+// 3D double bubble runs at h = 1/48 (below).
+TEST(FilmGeometry, ReadsTheExactFourBubbleCluster3D) {
+  for (const auto& [n, bound] :
+       {std::make_pair(PetscInt{32}, 0.01), std::make_pair(PetscInt{48}, 0.004)}) {
+    const InterfaceSnapshot3D exact = exact_four_bubbles_3d(0.172, n);
+    BorderAverage average;
+    average.add(plateau_border_samples(exact));
+    std::size_t outer = 0;
+    for (const auto& [regions, e] : average.entries()) outer += regions[0] == 0;
+    EXPECT_EQ(outer, 6u) << n << "^3";  // every pair of bubbles meets the ambient
+    EXPECT_LT(average.worst_error(), bound) << n << "^3";
+    if (testing::rank() == 0) {
+      std::printf(
+          "exact 3D four bubbles at %d^3: %zu borders, worst mean angle %.2f%% off 120 "
+          "degrees\n",
+          static_cast<int>(n), average.entries().size(), 100 * average.worst_error());
+      for (const auto& [regions, e] : average.entries())
+        std::printf("  border %d-%d-%d: %ld samples, %.2f %.2f %.2f deg\n", regions[0], regions[1],
+                    regions[2], e.samples, e.mean_angle(0), e.mean_angle(1), e.mean_angle(2));
+    }
+  }
+}
+
 // The case's options with `extra`, writing to a fresh scratch directory.
 CaseParameters case_parameters(const std::string& options, const std::string& scratch) {
   const std::string directory = testing::scratch_directory(scratch);
@@ -151,7 +249,10 @@ TEST(DoubleBubble3D, UnequalWallCurvatureIsTheDifferenceOfTheBubbles) {
 // The 3D four bubbles (inputs/four_bubbles_3d.opts, a tetrahedron) at 32^3, each bubble 4.8
 // cells in radius: collided inviscid to t = 1 s, settled under -gas_viscosity 0.005 without
 // the fits' bias, as in 2D (2 ranks here: 300 steps in 259 s). Measured: the six outer
-// borders (two bubbles and the ambient) worst 2.74% off 120 degrees, volumes within 0.46%.
+// borders (two bubbles and the ambient) worst 2.74% off 120 degrees, volumes within 0.46%;
+// the ambient's angles within 2% (117.99-121.10), the bubbles' in pairs either side of 120
+// (0-2-3: 116.72 and 122.18), the films between bubbles tilted; on the exact cluster the
+// measurement reads 0.80% here (FilmGeometry.ReadsTheExactFourBubbleCluster3D).
 // The 2% bar is met at 48^3 (1.49%, `mlsls-bench foam -dim 3`, README), not at this CI grid;
 // here the paper's own figure (Table 2: 5.25%) bounds them. Before the crossed-sheet rule
 // (levelset/grid_to_particles) bubble 1 flooded to 6 times its volume by t = 1 s here.
