@@ -55,18 +55,12 @@ Result run_case(long points, const CapillaryWaveBenchOptions& options, int ranks
   if (liquid < 0) throw InputError("capillary_wave: the input has no liquid region");
   const CapillaryWave exact{k, p.liquid_viscosity / p.liquid_density, p.surface_tension,
                             p.liquid_density, p.gas_density};
-  double squared_error = 0.0;
-  long samples = 0;
-  simulation.run([&](Simulation& s) {
-    const double a = capillary_wave_mode(s.grid(), s.chi(), s.phi(), liquid, k) / a0;
-    const double error = a - capillary_wave_amplitude(exact, s.time());
-    squared_error += error * error;
-    ++samples;
-  });
+  CapillaryWaveError error(exact, liquid, a0);
+  simulation.run([&](Simulation& s) { error.sample(s.grid(), s.chi(), s.phi(), s.time()); });
   Result r;
   r.points = points;
   r.steps = static_cast<long>(simulation.step_index());
-  r.rms = std::sqrt(squared_error / static_cast<double>(std::max<long>(1, samples)));
+  r.rms = error.rms();
   const StageTimes seconds = simulation.stage_times();
   const double steps = static_cast<double>(std::max<long>(1, r.steps));
   r.s_per_step = seconds.step / steps;

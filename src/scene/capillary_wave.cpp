@@ -108,4 +108,15 @@ double capillary_wave_mode(const Grid& grid, Vec chi, Vec phi, long liquid, doub
   return 2.0 / width * sum;
 }
 
+void CapillaryWaveError::sample(const Grid& grid, Vec chi, Vec phi, double t) {
+  const double error = capillary_wave_mode(grid, chi, phi, liquid_, wave_.wavenumber) / a0_ -
+                       capillary_wave_amplitude(wave_, t);
+  squared_error_ += error * error;
+  ++samples_;
+}
+
+double CapillaryWaveError::rms() const {
+  return samples_ > 0 ? std::sqrt(squared_error_ / static_cast<double>(samples_)) : NAN;
+}
+
 }  // namespace mlsls

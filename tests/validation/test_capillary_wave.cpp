@@ -117,18 +117,9 @@ TEST(CapillaryWave, ViscousWaveFollowsProsperettisSolutionWithinBasilisksError2D
     simulation.initialize();
     const long liquid = liquid_region(simulation);
     ASSERT_GE(liquid, 0);
-    double squared_error = 0.0;
-    long samples = 0;
-    while (simulation.time() < p.end_time * (1.0 - 1e-12)) {
-      simulation.step();
-      const double a =
-          capillary_wave_mode(simulation.grid(), simulation.chi(), simulation.phi(), liquid, k) /
-          a0;
-      const double error = a - capillary_wave_amplitude(exact, simulation.time());
-      squared_error += error * error;
-      ++samples;
-    }
-    const double rms = std::sqrt(squared_error / static_cast<double>(samples));
+    CapillaryWaveError error(exact, liquid, a0);
+    simulation.run([&](Simulation& s) { error.sample(s.grid(), s.chi(), s.phi(), s.time()); });
+    const double rms = error.rms();
     PetscPrintf(PETSC_COMM_WORLD,
                 "viscous capillary wave 2D, %ld points per wavelength, %d steps to t = %.4f s: "
                 "amplitude RMS error %.4f a0 against Prosperetti (Basilisk %.4f)\n",

@@ -39,4 +39,22 @@ std::complex<double> faddeeva(std::complex<double> z);
 // negative in `liquid`). Only the height's variation enters: the box holds whole wavelengths.
 double capillary_wave_mode(const Grid& grid, Vec chi, Vec phi, long liquid, double wavenumber);
 
+// A run's mode amplitude against Prosperetti's a(t) / a0, sampled after each step: the RMS of
+// (capillary_wave_mode / a0 - a(t) / a0), the figure Basilisk's capwave test reports.
+class CapillaryWaveError {
+ public:
+  CapillaryWaveError(const CapillaryWave& wave, long liquid, double initial_amplitude)
+      : wave_(wave), liquid_(liquid), a0_(initial_amplitude) {}
+  void sample(const Grid& grid, Vec chi, Vec phi, double t);  // collective
+  double rms() const;  // in units of a0; NaN before the first sample
+  long samples() const { return samples_; }
+
+ private:
+  CapillaryWave wave_;
+  long liquid_;
+  double a0_;
+  double squared_error_ = 0.0;
+  long samples_ = 0;
+};
+
 }  // namespace mlsls
