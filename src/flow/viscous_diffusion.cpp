@@ -68,6 +68,7 @@ ViscousDiffusion::ViscousDiffusion(const Grid& grid, const std::array<WallSlip, 
 ViscousDiffusion::~ViscousDiffusion() {
   KSPDestroy(&ksp_);
   VecDestroy(&rhs_);
+  VecDestroy(&applied_);
   MatDestroy(&operator_);
   DMDestroy(&dm_);
 }
@@ -205,11 +206,9 @@ ViscousSolveStats ViscousDiffusion::diffuse(double dt, Vec face_density, Vec chi
   ViscousSolveStats stats;
   assemble(crank_nicolson ? 0.5 * dt : dt, face_density, chi, region_viscosity, face_velocity);
   if (crank_nicolson) {  // b = rho u* becomes 2 rho u* - A u* (wall rows: 0 - u* = 0)
-    Vec applied = nullptr;
-    MLSLS_CALL(VecDuplicate(rhs_, &applied));
-    MLSLS_CALL(MatMult(operator_, face_velocity, applied));
-    MLSLS_CALL(VecAXPBY(rhs_, -1.0, 2.0, applied));
-    MLSLS_CALL(VecDestroy(&applied));
+    if (!applied_) MLSLS_CALL(VecDuplicate(rhs_, &applied_));
+    MLSLS_CALL(MatMult(operator_, face_velocity, applied_));
+    MLSLS_CALL(VecAXPBY(rhs_, -1.0, 2.0, applied_));
   }
   MLSLS_CALL(KSPSetOperators(ksp_, operator_, operator_));
   MLSLS_CALL(KSPSolve(ksp_, rhs_, face_velocity));

@@ -50,6 +50,7 @@ class ViscousDiffusion {
   DM dm_ = nullptr;  // face layout, box stencil of width 1
   Mat operator_ = nullptr;
   Vec rhs_ = nullptr;
+  Vec applied_ = nullptr;  // A u*, Crank-Nicolson's explicit half (made on its first use)
   KSP ksp_ = nullptr;
 };
 
