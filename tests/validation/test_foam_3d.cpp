@@ -253,7 +253,8 @@ TEST(DoubleBubble3D, UnequalWallCurvatureIsTheDifferenceOfTheBubbles) {
 // the ambient's angles within 2% (117.99-121.10), the bubbles' in pairs either side of 120
 // (0-2-3: 116.72 and 122.18), the films between bubbles tilted; on the exact cluster the
 // measurement reads 0.80% here (FilmGeometry.ReadsTheExactFourBubbleCluster3D).
-// The 2% bar is met at 48^3 (1.49%, `mlsls-bench foam -dim 3`, README), not at this CI grid;
+// The 2% bar is met at 48^3 on 8 and 16 ranks (1.49%, 1.38%; `mlsls-bench foam -dim 3`, README)
+// but not on 2 (4.42%, one inner border), nor at this CI grid;
 // here the paper's own figure (Table 2: 5.25%) bounds them. Before the crossed-sheet rule
 // (levelset/grid_to_particles) bubble 1 flooded to 6 times its volume by t = 1 s here.
 constexpr double kPaperAngleError = 0.0525;
