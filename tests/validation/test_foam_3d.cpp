@@ -163,10 +163,8 @@ InterfaceSnapshot3D exact_four_bubbles_3d(double radius, PetscInt n) {
         for (int v = -half; v <= half; ++v) {
           const Eigen::Vector3d x = o + (u + 0.5) * step * e1 + (v + 0.5) * step * e2;
           if ((x - o - a * d[i]).norm() >= radius) continue;
-          bool nearer = true;
-          for (int k = 0; k < 4; ++k)
-            if (k != i && k != j) nearer = nearer && (x - o).dot(d[i]) > (x - o).dot(d[k]);
-          if (nearer) add(x, i + 1, j + 1);
+          const int top = nearest(x);  // i or j (equal on the plane) unless another is nearer
+          if (top == i || top == j) add(x, i + 1, j + 1);
         }
     }
   return s;
@@ -174,7 +172,7 @@ InterfaceSnapshot3D exact_four_bubbles_3d(double radius, PetscInt n) {
 
 // The measurement's own error on the cluster the runs settle to, against the 2% bar: below
 // half of it at the CI grid (32^3, the bubbles 4.8 cells in radius: 0.80% measured) and a
-// fifth at 48^3 (0.16%), where the bar is met. On a double bubble of that radius at 32^3
+// fifth at 48^3 (0.16%), the benchmark's grid. On a double bubble of that radius at 32^3
 // the caps' fits reach round to the rim's far side (one angle reads 115.7 degrees), so the
 // 3D double bubble runs at h = 1/48 (below).
 TEST(FilmGeometry, ReadsTheExactFourBubbleCluster3D) {

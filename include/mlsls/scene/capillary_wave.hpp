@@ -47,7 +47,6 @@ class CapillaryWaveError {
       : wave_(wave), liquid_(liquid), a0_(initial_amplitude) {}
   void sample(const Grid& grid, Vec chi, Vec phi, double t);  // collective
   double rms() const;  // in units of a0; NaN before the first sample
-  long samples() const { return samples_; }
 
  private:
   CapillaryWave wave_;
