@@ -22,16 +22,33 @@ void run_and_sample(Simulation& simulation, const FoamTimes& times, Sample sampl
   });
 }
 
-// The films' junction angles of a snapshot: 2D junctions or 3D border samples.
+// The films' junction angles of a snapshot: 2D junctions or 3D border samples. Each sample
+// prints its own worst angle, so that a foam still oscillating under the average shows.
 void add_junctions(Simulation& simulation, SettledFoam& result) {
+  double worst = 0.0;
+  size_t found = 0;
   if (simulation.grid().dim() == 2) {
     const InterfaceSnapshot s =
         gather_interfaces(simulation.grid(), simulation.chi(), simulation.particles());
-    result.junctions.add(plateau_junctions(s), s.h);
+    const std::vector<Junction> junctions = plateau_junctions(s);
+    result.junctions.add(junctions, s.h);
+    JunctionAverage one;
+    one.add(junctions, s.h);
+    worst = one.worst_error();
+    found = one.entries().size();
   } else {
-    result.borders.add(plateau_border_samples(
-        gather_interfaces_3d(simulation.grid(), simulation.chi(), simulation.particles())));
+    const std::vector<BorderSample> samples = plateau_border_samples(
+        gather_interfaces_3d(simulation.grid(), simulation.chi(), simulation.particles()));
+    result.borders.add(samples);
+    BorderAverage one;
+    one.add(samples);
+    worst = one.worst_error();
+    found = one.entries().size();
   }
+  PetscPrintf(simulation.grid().comm(),
+              "  foam sample at t = %.4g s: %zu %s, worst angle %.2f%% off 120 degrees\n",
+              simulation.time(), found, simulation.grid().dim() == 2 ? "junctions" : "borders",
+              100.0 * worst);
 }
 
 // Every bubble's |volume / target - 1| at the end (run()'s final output refreshed the region

@@ -92,6 +92,8 @@ const char kUsage[] =
     "              -dim 2|3 [2] (3: the Plateau borders' dihedral angles and the 3D double\n"
     "              bubble of validation/double_bubble_3d.opts in its box at h = 1/n)\n"
     "              -case_options \"OPTIONS\" appended to every case's (-restart FILE ...)\n"
+    "              -settling_viscosity PA_S [0.005] (the four bubbles' settling leg)\n"
+    "              -average_from T [2]  -end_time T [3]  -sample_every STEPS [20]\n"
     "              -output_dir DIR [output/bench_foam]  -table 0|1\n"
     "  capillary_wave  The viscous capillary wave (VALIDATION.md), inputs/validation/\n"
     "              capillary_wave_viscous_2d.opts (Basilisk's capwave set-up) to omega0 t = 25\n"

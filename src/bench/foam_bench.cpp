@@ -49,8 +49,8 @@ Result run_case(const std::string& which, long n, const FoamBenchOptions& option
     return p;
   };
   StdoutToStderr quiet;
-  const SettledFoam foam =
-      which == "plateau" ? settle_four_bubbles(make, FoamTimes{}) : settle_double_bubble(make, FoamTimes{});
+  const SettledFoam foam = which == "plateau" ? settle_four_bubbles(make, options.times)
+                                              : settle_double_bubble(make, options.times);
   Result r;
   r.which = which;
   r.n = n;
@@ -102,12 +102,25 @@ bool parse_foam_bench_args(int argc, const char* const* argv, FoamBenchOptions& 
       ok = parse_value(value, options.dim) && (options.dim == 2 || options.dim == 3);
     } else if (key == "case_options") {
       options.case_options = value;
+    } else if (key == "settling_viscosity") {
+      ok = parse_value(value, options.times.settling_viscosity) &&
+           options.times.settling_viscosity >= 0.0;
+    } else if (key == "average_from") {
+      ok = parse_value(value, options.times.average) && options.times.average >= 0.0;
+    } else if (key == "end_time") {
+      ok = parse_value(value, options.times.end) && options.times.end > 0.0;
+    } else if (key == "sample_every") {
+      ok = parse_value(value, options.times.sample_every) && options.times.sample_every >= 1;
     } else {
       return parse_shared_key(key, value, options.inputs, options.output_dir, options.table, ok);
     }
     return true;
   });
   if (!parsed) return false;
+  if (options.times.average >= options.times.end || options.times.collide >= options.times.end) {
+    error = "-average_from and the collision (t = 1 s) must come before -end_time";
+    return false;
+  }
   for (long n : options.resolutions)
     if (options.dim == 3 && n % 4 != 0) {  // the 3D double bubble's box is 3/4 x 1/2 x 1/2 m
       error = "-resolutions: 3D takes multiples of 4, got " + std::to_string(n);

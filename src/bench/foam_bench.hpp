@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "mlsls/app/foam_equilibria.hpp"
+
 namespace mlsls::bench {
 
 struct FoamBenchOptions {
@@ -19,6 +21,7 @@ struct FoamBenchOptions {
   std::vector<long> resolutions = {64, 128};  // cells per side of the unit box (h = 1/n)
   int dim = 2;  // 3: four_bubbles_3d.opts and validation/double_bubble_3d.opts
   std::string case_options;  // appended to every case's options ("-restart FILE", ...)
+  FoamTimes times;           // -settling_viscosity, -average_from, -end_time, -sample_every
   std::string inputs = "inputs";              // four_bubbles_2d.opts, validation/...
   std::string output_dir = "output/bench_foam";
   bool table = true;

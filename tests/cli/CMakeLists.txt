@@ -73,6 +73,11 @@ add_test(NAME cli.bench_pressure_options
                  -dim 2 -grid_cells 32 -solvers boomeramg -pressure_ksp_max_it 1)
 set_tests_properties(cli.bench_pressure_options PROPERTIES
                      PASS_REGULAR_EXPRESSION "DIVERGED_ITS")
+# mlsls-bench foam refuses a settling window that ends before it starts.
+add_test(NAME cli.bench_foam_times
+         COMMAND ${EXPECT} "-average_from and the collision \\(t = 1 s\\) must come before -end_time"
+                 ${MLSLS_MPIEXEC} ${MLSLS_MPIEXEC_FLAGS} -n 2 $<TARGET_FILE:mlsls-bench> foam
+                 -cases plateau -average_from 3 -end_time 2)
 # Failures mid-run name the step and the stage, and write the last good state first.
 mlsls_cli_error(zero_time_step "step 1, stage time_step: dt = 0.000000 s from the gas-gas film capillary limit.*wrote the last good state \\(step 0"
                 -flow -surface_tension 1e308 -max_steps 3)

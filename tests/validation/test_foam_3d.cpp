@@ -253,7 +253,14 @@ TEST(DoubleBubble3D, UnequalWallCurvatureIsTheDifferenceOfTheBubbles) {
 // measurement reads 0.80% here (FilmGeometry.ReadsTheExactFourBubbleCluster3D).
 // The 2% bar is met at 48^3 on 8 and 16 ranks (1.49%, 1.38%; `mlsls-bench foam -dim 3`, README)
 // but not on 2 (4.42%, one inner border), nor at this CI grid;
-// here the paper's own figure (Table 2: 5.25%) bounds them. Before the crossed-sheet rule
+// here the paper's own figure (Table 2: 5.25%) bounds them. That settle is underdamped
+// (2026-12-24, 2 ranks here, the per-sample lines of `mlsls-bench foam`): the ambient's
+// angles swing between 50 and 160 degrees at t = 1.2-1.8 s and still by +-15 degrees from
+// t = 2 to 3 s, so 2.74% is the mean of six samples of an oscillation (the settle with
+// -curvature_mls_radius 2.5 or 3.5, or without the fits' bias: 4.44%, 5.90%, 5.00%).
+// Settled under 0.02 Pa s and sampled every 5 steps (`-settling_viscosity 0.02
+// -sample_every 5`, 21 samples) it reads 6.29%, the ambient's angles 122-125 degrees: the
+// equilibrium of this grid is further off than this test's figure (README). Before the crossed-sheet rule
 // (levelset/grid_to_particles) bubble 1 flooded to 6 times its volume by t = 1 s here.
 constexpr double kPaperAngleError = 0.0525;
 
