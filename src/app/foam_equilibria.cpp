@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "mlsls/app/simulation.hpp"
 
@@ -22,33 +23,34 @@ void run_and_sample(Simulation& simulation, const FoamTimes& times, Sample sampl
   });
 }
 
+// Adds a snapshot's junctions (2D: with h) to `total` and returns that snapshot's own worst
+// angle error and junction count, read by the same average.
+template <class Average, class... Found>
+std::pair<double, size_t> add_snapshot(Average& total, const Found&... found) {
+  total.add(found...);
+  Average alone;
+  alone.add(found...);
+  return {alone.worst_error(), alone.entries().size()};
+}
+
 // The films' junction angles of a snapshot: 2D junctions or 3D border samples. Each sample
 // prints its own worst angle, so that a foam still oscillating under the average shows.
 void add_junctions(Simulation& simulation, SettledFoam& result) {
-  double worst = 0.0;
-  size_t found = 0;
-  if (simulation.grid().dim() == 2) {
+  const bool two_d = simulation.grid().dim() == 2;
+  std::pair<double, size_t> sample;  // this snapshot's worst error and junction count
+  if (two_d) {
     const InterfaceSnapshot s =
         gather_interfaces(simulation.grid(), simulation.chi(), simulation.particles());
-    const std::vector<Junction> junctions = plateau_junctions(s);
-    result.junctions.add(junctions, s.h);
-    JunctionAverage one;
-    one.add(junctions, s.h);
-    worst = one.worst_error();
-    found = one.entries().size();
+    sample = add_snapshot(result.junctions, plateau_junctions(s), s.h);
   } else {
-    const std::vector<BorderSample> samples = plateau_border_samples(
-        gather_interfaces_3d(simulation.grid(), simulation.chi(), simulation.particles()));
-    result.borders.add(samples);
-    BorderAverage one;
-    one.add(samples);
-    worst = one.worst_error();
-    found = one.entries().size();
+    sample = add_snapshot(result.borders,
+                          plateau_border_samples(gather_interfaces_3d(
+                              simulation.grid(), simulation.chi(), simulation.particles())));
   }
   PetscPrintf(simulation.grid().comm(),
               "  foam sample at t = %.4g s: %zu %s, worst angle %.2f%% off 120 degrees\n",
-              simulation.time(), found, simulation.grid().dim() == 2 ? "junctions" : "borders",
-              100.0 * worst);
+              simulation.time(), sample.second, two_d ? "junctions" : "borders",
+              100.0 * sample.first);
 }
 
 // Every bubble's |volume / target - 1| at the end (run()'s final output refreshed the region

@@ -108,7 +108,7 @@ bool parse_foam_bench_args(int argc, const char* const* argv, FoamBenchOptions& 
     } else if (key == "average_from") {
       ok = parse_value(value, options.times.average) && options.times.average >= 0.0;
     } else if (key == "end_time") {
-      ok = parse_value(value, options.times.end) && options.times.end > 0.0;
+      ok = parse_value(value, options.times.end);  // checked against the collision below
     } else if (key == "sample_every") {
       ok = parse_value(value, options.times.sample_every) && options.times.sample_every >= 1;
     } else {

@@ -260,8 +260,9 @@ TEST(DoubleBubble3D, UnequalWallCurvatureIsTheDifferenceOfTheBubbles) {
 // -curvature_mls_radius 2.5 or 3.5, or without the fits' bias: 4.44%, 5.90%, 5.00%).
 // Settled under 0.02 Pa s and sampled every 5 steps (`-settling_viscosity 0.02
 // -sample_every 5`, 21 samples) it reads 6.29%, the ambient's angles 122-125 degrees, further
-// off than this test's figure (README: which settle reads the equilibrium is open). Before the crossed-sheet rule
-// (levelset/grid_to_particles) bubble 1 flooded to 6 times its volume by t = 1 s here.
+// off than this test's figure (README: which settle reads the equilibrium is open).
+// Before the crossed-sheet rule (levelset/grid_to_particles) bubble 1 flooded to 6 times its
+// volume by t = 1 s here.
 constexpr double kPaperAngleError = 0.0525;
 
 TEST(Plateau3D, SettledFourBubblesMeetWithinThePapersAngleError) {
